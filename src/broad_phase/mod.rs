@@ -1,0 +1,159 @@
+//! Broad phase: the Verlet neighbour list over a multi-level cell grid ([`grid`]).
+//! Plugin: [`BroadPhasePlugin`].
+//!
+//! The list holds every pair closer than r_i + r_j + skin and is rebuilt only when some
+//! particle has moved more than half the skin since the last build (or particles were
+//! added), so between rebuilds no pair can come into contact unseen.
+
+pub mod grid;
+
+use crate::components::{Particle, Position, Radius};
+use crate::particles::single_table;
+use crate::plugin::Plugin;
+use crate::scenario::Scene;
+use crate::schedule::StepSet;
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+
+/// Marks a pair that did not exist before the last rebuild.
+pub const NEW_PAIR: u32 = u32::MAX;
+
+/// The Verlet list, as table-row pairs `[searcher, other]` grouped by searcher.
+#[derive(Resource, Debug, Default)]
+pub struct NeighborList {
+    /// Skin distance, m.
+    pub skin: f64,
+    /// Candidate pairs.
+    pub pairs: Vec<[u32; 2]>,
+    /// For each pair, its index in the previous list, or [`NEW_PAIR`]: owners of per-pair
+    /// state (contact history) carry it over with this.
+    pub carried_from: Vec<u32>,
+    /// `pairs[first_start[p]..first_start[p + 1]]` are the pairs searched by particle p.
+    pub first_start: Vec<u32>,
+    /// `second[second_start[p]..second_start[p + 1]]` are the indices of pairs whose second
+    /// particle is p, ascending.
+    pub second_start: Vec<u32>,
+    /// See `second_start`.
+    pub second: Vec<u32>,
+    /// Positions at the last rebuild.
+    pub reference: Vec<DVec3>,
+    /// Number of rebuilds so far; changes whenever `pairs` does.
+    pub generation: u64,
+}
+
+impl NeighborList {
+    /// Rebuilds the list from the current positions.
+    pub fn rebuild(&mut self, positions: &[DVec3], radii: &[f64]) {
+        let n = positions.len();
+        let pairs = grid::find_pairs(positions, radii, self.skin);
+        let first_start = group_starts(n, pairs.iter().map(|p| p[0]));
+        let old_keys: Vec<u32> = self.pairs.iter().map(|p| p[1]).collect();
+        let new_keys: Vec<u32> = pairs.iter().map(|p| p[1]).collect();
+        self.carried_from = carry_over(&old_keys, &self.first_start, &new_keys, &first_start);
+        // Pairs by their second particle: a stable counting sort keeps pair order ascending.
+        let mut second_start = vec![0u32; n + 1];
+        for p in &pairs {
+            second_start[p[1] as usize + 1] += 1;
+        }
+        for i in 0..n {
+            second_start[i + 1] += second_start[i];
+        }
+        let mut fill = second_start.clone();
+        let mut second = vec![0u32; pairs.len()];
+        for (k, p) in pairs.iter().enumerate() {
+            let slot = &mut fill[p[1] as usize];
+            second[*slot as usize] = k as u32;
+            *slot += 1;
+        }
+        self.pairs = pairs;
+        self.first_start = first_start;
+        self.second_start = second_start;
+        self.second = second;
+        self.reference.clear();
+        self.reference.extend_from_slice(positions);
+        self.generation += 1;
+    }
+
+    /// True when the list must be rebuilt for these positions.
+    pub fn is_stale<P: Copy + Sync + Into<DVec3>>(&self, positions: &[P]) -> bool {
+        positions.len() != self.reference.len()
+            || grid::max_displacement_sq(positions, &self.reference) > 0.25 * self.skin * self.skin
+    }
+}
+
+/// CSR starts of a sequence of group keys that is sorted ascending.
+pub fn group_starts(n: usize, keys: impl Iterator<Item = u32>) -> Vec<u32> {
+    let mut starts = vec![0u32; n + 1];
+    for k in keys {
+        starts[k as usize + 1] += 1;
+    }
+    for i in 0..n {
+        starts[i + 1] += starts[i];
+    }
+    starts
+}
+
+/// For each entry of a new grouped list, the index of the same entry in the old one, or
+/// [`NEW_PAIR`]. Both lists are grouped by particle (CSR `*_start`) and sorted by key within
+/// a group, so a merge per group finds the matches without hashing.
+pub fn carry_over<K: Ord>(old: &[K], old_start: &[u32], new: &[K], new_start: &[u32]) -> Vec<u32> {
+    let mut out = vec![NEW_PAIR; new.len()];
+    let groups = old_start.len().min(new_start.len()).saturating_sub(1);
+    for p in 0..groups {
+        let (mut a, a_end) = (old_start[p] as usize, old_start[p + 1] as usize);
+        for k in new_start[p] as usize..new_start[p + 1] as usize {
+            while a < a_end && old[a] < new[k] {
+                a += 1;
+            }
+            if a < a_end && old[a] == new[k] {
+                out[k] = a as u32;
+            }
+        }
+    }
+    out
+}
+
+/// Rebuilds the neighbour list when it is stale.
+pub fn update_neighbor_list(mut list: ResMut<NeighborList>, particles: Query<(&Position, &Radius), With<Particle>>) {
+    let Some((positions, radii)) = single_table(particles.contiguous_iter().expect("dense particle table")) else {
+        return;
+    };
+    if list.is_stale(positions) {
+        // Rebuilds are rare: copying into plain arrays here costs nothing per step.
+        let x: Vec<DVec3> = positions.iter().map(|p| p.0).collect();
+        let r: Vec<f64> = radii.iter().map(|r| r.0).collect();
+        list.rebuild(&x, &r);
+    }
+}
+
+/// Neighbour search for particle–particle contacts.
+pub struct BroadPhasePlugin;
+
+impl Plugin for BroadPhasePlugin {
+    fn name(&self) -> &'static str {
+        "broad_phase"
+    }
+    fn wanted(&self, scene: &Scene) -> Option<String> {
+        (scene.particle_count() > 1).then(|| format!("{} particles; Verlet skin {:.3e} m", scene.particle_count(), scene.skin))
+    }
+    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.insert_resource(NeighborList { skin: scene.skin, ..Default::default() });
+        schedule.add_systems(update_neighbor_list.in_set(StepSet::BroadPhase));
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn carry_over_finds_surviving_pairs() {
+        // old pairs (0,1) (0,3) (2,3); new pairs (0,3) (1,2) (2,3)
+        let old = [1u32, 3, 3];
+        let old_start = [0, 2, 2, 3, 3];
+        let new = [3u32, 2, 3];
+        let new_start = [0, 1, 2, 3, 3];
+        assert_eq!(carry_over(&old, &old_start, &new, &new_start), vec![1, NEW_PAIR, 2]);
+    }
+}

@@ -1,0 +1,145 @@
+//! The Hertz-Mindlin no-slip contact law, EDEM form (PHYSICS.md §1). Plain functions on
+//! plain data: the particle–particle and particle–wall systems both call [`hertz_mindlin`].
+
+use crate::material::PairCoefficients;
+use glam::DVec3;
+
+/// Geometry and kinematics of one contact, as seen from body i.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactPoint {
+    /// Unit normal from i towards j (or towards the wall).
+    pub n: DVec3,
+    /// Overlap δ_n > 0, m.
+    pub delta_n: f64,
+    /// Effective radius R*, m.
+    pub r_star: f64,
+    /// Effective mass m*, kg.
+    pub m_star: f64,
+    /// Velocity of j's surface at the contact point relative to i's surface, m/s.
+    pub v_rel: DVec3,
+}
+
+/// Result of one contact evaluation.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactForce {
+    /// Total force on body i, N (body j receives the opposite).
+    pub force_on_i: DVec3,
+    /// Total normal force magnitude, compression positive, N (used by rolling friction).
+    pub normal: f64,
+}
+
+/// Whether the total normal force may become attractive at the end of a damped contact.
+///
+/// EDEM does not clip: then the rebound restitution equals the input e exactly. With
+/// clipping at zero, e_out is larger (0.1 → 0.2527, …, PHYSICS.md §1).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+pub enum NormalForceClip {
+    /// Spring plus dashpot, unclipped (EDEM; e_out = e_in).
+    #[default]
+    Unclipped,
+    /// Total normal force clipped at zero (no attraction).
+    Clipped,
+}
+
+/// Evaluates Hertz-Mindlin for one contact and updates the tangential history `shear`
+/// (the accumulated tangential displacement δ_t of j relative to i, m).
+///
+/// Normal: F_n = 4/3 E* √R* δ^{3/2} with damping −2√(5/6) β √(S_n m*) v_n, S_n = 2E*√(R*δ).
+/// Tangential: F_t = −S_t δ_t, S_t = 8G*√(R*δ), damping −2√(5/6) β √(S_t m*) v_t,
+/// capped at μ_s F_n; while sliding δ_t is rescaled so that the spring alone equals the cap.
+/// `shear` is first rotated into the current tangent plane (magnitude kept).
+#[inline]
+pub fn hertz_mindlin(
+    c: &PairCoefficients,
+    p: &ContactPoint,
+    clip: NormalForceClip,
+    shear: &mut DVec3,
+    dt: f64,
+) -> ContactForce {
+    let n = p.n;
+    let sqrt_rd = (p.r_star * p.delta_n).sqrt();
+    let s_n = 2.0 * c.e_star * sqrt_rd;
+    let s_t = 8.0 * c.g_star * sqrt_rd;
+
+    // Normal part, compression positive: force on j along +n.
+    let v_n = p.v_rel.dot(n); // > 0 when separating
+    let f_spring = (2.0 / 3.0) * s_n * p.delta_n; // = 4/3 E* √R* δ^{3/2}
+    let mut f_n = f_spring - c.damping_factor * (s_n * p.m_star).sqrt() * v_n;
+    if clip == NormalForceClip::Clipped && f_n < 0.0 {
+        f_n = 0.0;
+    }
+
+    // Tangential part: rotate the history into the current tangent plane, keep its length.
+    let v_t = p.v_rel - v_n * n;
+    let old_len2 = shear.length_squared();
+    if old_len2 > 0.0 {
+        let projected = *shear - shear.dot(n) * n;
+        let new_len2 = projected.length_squared();
+        *shear = if new_len2 > 0.0 { projected * (old_len2 / new_len2).sqrt() } else { DVec3::ZERO };
+    }
+    *shear += v_t * dt;
+    // Force on i from the tangential spring and dashpot (j drags i along).
+    let mut f_t = s_t * *shear + c.damping_factor * (s_t * p.m_star).sqrt() * v_t;
+    let cap = c.friction * f_n.max(0.0);
+    let f_t_len2 = f_t.length_squared();
+    if f_t_len2 > cap * cap {
+        if f_t_len2 > 0.0 {
+            f_t *= cap / f_t_len2.sqrt();
+        }
+        *shear = if s_t > 0.0 { f_t / s_t } else { DVec3::ZERO };
+    }
+
+    ContactForce { force_on_i: f_t - f_n * n, normal: f_n }
+}
+
+/// Elastic energy stored in the normal spring of a Hertz contact: 8/15 E* √R* δ^{5/2}, J.
+#[inline]
+pub fn hertz_normal_energy(e_star: f64, r_star: f64, delta_n: f64) -> f64 {
+    8.0 / 15.0 * e_star * r_star.sqrt() * delta_n.powf(2.5)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::{InteractionProps, Material};
+
+    fn coeffs(mu: f64, e: f64) -> PairCoefficients {
+        let m = Material::new("m", 2500.0, Some(1e9), None, 0.25);
+        PairCoefficients::new(&m, &m, InteractionProps { friction: mu, rolling_friction: 0.0, restitution: e })
+    }
+
+    #[test]
+    fn static_normal_force_is_hertz() {
+        let c = coeffs(0.5, 1.0);
+        let p = ContactPoint { n: DVec3::Z, delta_n: 1e-4, r_star: 0.05, m_star: 1.0, v_rel: DVec3::ZERO };
+        let mut shear = DVec3::ZERO;
+        let f = hertz_mindlin(&c, &p, NormalForceClip::Unclipped, &mut shear, 1e-6);
+        let expected = 4.0 / 3.0 * c.e_star * 0.05f64.sqrt() * 1e-4f64.powf(1.5);
+        assert!((f.normal - expected).abs() < 1e-9 * expected);
+        assert!((f.force_on_i + expected * DVec3::Z).length() < 1e-9 * expected, "pushes i away from j");
+    }
+
+    #[test]
+    fn sliding_caps_at_coulomb_and_rescales_history() {
+        let c = coeffs(0.3, 1.0);
+        let p = ContactPoint { n: DVec3::Z, delta_n: 1e-4, r_star: 0.05, m_star: 1.0, v_rel: DVec3::new(1.0, 0.0, 0.0) };
+        let mut shear = DVec3::new(1.0, 0.0, 0.0); // far beyond the slip limit
+        let f = hertz_mindlin(&c, &p, NormalForceClip::Unclipped, &mut shear, 1e-6);
+        let ft = f.force_on_i - f.force_on_i.dot(DVec3::Z) * DVec3::Z;
+        assert!((ft.length() - 0.3 * f.normal).abs() < 1e-9 * f.normal);
+        assert!(ft.x > 0.0, "j sliding +x drags i along +x");
+        let s_t = 8.0 * c.g_star * (0.05f64 * 1e-4).sqrt();
+        assert!((shear.length() * s_t - 0.3 * f.normal).abs() < 1e-9 * f.normal);
+    }
+
+    #[test]
+    fn history_is_rotated_into_the_tangent_plane() {
+        let c = coeffs(1e9, 1.0);
+        let n = DVec3::new(0.0, 0.6, 0.8);
+        let p = ContactPoint { n, delta_n: 1e-4, r_star: 0.05, m_star: 1.0, v_rel: DVec3::ZERO };
+        let mut shear = DVec3::new(0.0, 1e-6, 0.0);
+        hertz_mindlin(&c, &p, NormalForceClip::Unclipped, &mut shear, 1e-6);
+        assert!(shear.dot(n).abs() < 1e-18);
+        assert!((shear.length() - 1e-6).abs() < 1e-18);
+    }
+}

@@ -1,0 +1,218 @@
+//! Particle–particle contacts and rolling friction. Plugins: [`ParticleContactPlugin`],
+//! [`RollingFrictionPlugin`]. The law itself is in [`hertz_mindlin`].
+//!
+//! Forces are deterministic for any thread count: each pair of the neighbour list is
+//! evaluated once into per-pair buffers (in parallel, no shared writes), then each particle
+//! sums the buffers of its pairs in list order.
+
+pub mod hertz_mindlin;
+
+pub use hertz_mindlin::{hertz_mindlin, ContactForce, ContactPoint, NormalForceClip};
+
+use crate::broad_phase::{NeighborList, NEW_PAIR};
+use crate::components::*;
+use crate::material::InteractionTable;
+use crate::particles::single_table;
+use crate::plugin::Plugin;
+use crate::scenario::Scene;
+use crate::schedule::StepSet;
+use crate::solver::SolverParams;
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Per-pair state, aligned with [`NeighborList::pairs`].
+#[derive(Resource, Debug, Default)]
+pub struct PairContacts {
+    generation: u64,
+    /// Accumulated tangential displacement δ_t of the second particle relative to the first, m.
+    pub shear: Vec<DVec3>,
+    /// Force on the first particle, N (valid where `normal != 0`).
+    pub force: Vec<DVec3>,
+    /// Torque on the first particle, N·m.
+    pub torque_first: Vec<DVec3>,
+    /// Torque on the second particle, N·m.
+    pub torque_second: Vec<DVec3>,
+    /// Normal force, compression positive, N; exactly 0 when the pair does not touch.
+    pub normal: Vec<f64>,
+}
+
+impl PairContacts {
+    /// Number of touching pairs.
+    pub fn touching(&self) -> usize {
+        self.normal.iter().filter(|f| **f != 0.0).count()
+    }
+
+    fn follow(&mut self, list: &NeighborList) {
+        if self.generation == list.generation {
+            return;
+        }
+        self.shear = list.carried_from.iter().map(|&k| if k == NEW_PAIR { DVec3::ZERO } else { self.shear[k as usize] }).collect();
+        let n = list.pairs.len();
+        self.force.resize(n, DVec3::ZERO);
+        self.torque_first.resize(n, DVec3::ZERO);
+        self.torque_second.resize(n, DVec3::ZERO);
+        self.normal.resize(n, 0.0);
+        self.generation = list.generation;
+    }
+}
+
+type ContactQuery<'w, 's> = Query<
+    'w,
+    's,
+    (&'static Position, &'static Velocity, &'static AngularVelocity, &'static Radius, &'static Mass, &'static MaterialIndex, &'static Motion),
+    With<Particle>,
+>;
+
+/// Evaluates Hertz-Mindlin on every pair of the neighbour list.
+pub fn compute_pair_contacts(
+    list: Res<NeighborList>,
+    mut contacts: ResMut<PairContacts>,
+    table: Res<InteractionTable>,
+    solver: Res<SolverParams>,
+    particles: ContactQuery,
+) {
+    let Some((x, v, w, r, m, mat, motion)) = single_table(particles.contiguous_iter().expect("dense particle table")) else {
+        return;
+    };
+    let contacts = &mut *contacts;
+    contacts.follow(&list);
+    let (dt, clip) = (solver.dt, solver.clip);
+    (
+        list.pairs.par_iter(),
+        contacts.shear.par_iter_mut(),
+        contacts.force.par_iter_mut(),
+        contacts.torque_first.par_iter_mut(),
+        contacts.torque_second.par_iter_mut(),
+        contacts.normal.par_iter_mut(),
+    )
+        .into_par_iter()
+        .with_min_len(256)
+        .for_each(|(&[i, j], shear, force, torque_i, torque_j, normal)| {
+            let (i, j) = (i as usize, j as usize);
+            let d = x[j].0 - x[i].0;
+            let (ri, rj) = (r[i].0, r[j].0);
+            let dist2 = d.length_squared();
+            let both_fixed = motion[i] == Motion::Fixed && motion[j] == Motion::Fixed;
+            if dist2 >= (ri + rj) * (ri + rj) || both_fixed {
+                *normal = 0.0;
+                *shear = DVec3::ZERO;
+                return;
+            }
+            let dist = dist2.sqrt();
+            let n = d / dist;
+            let delta_n = ri + rj - dist;
+            let inv_m = |k: usize| if motion[k] == Motion::Fixed { 0.0 } else { 1.0 / m[k].0 };
+            let (arm_i, arm_j) = (ri - 0.5 * delta_n, rj - 0.5 * delta_n);
+            let v_rel = v[j].0 - v[i].0 - (arm_j * w[j].0 + arm_i * w[i].0).cross(n);
+            let point = ContactPoint { n, delta_n, r_star: ri * rj / (ri + rj), m_star: 1.0 / (inv_m(i) + inv_m(j)), v_rel };
+            let f = hertz_mindlin(table.get(mat[i].0, mat[j].0), &point, clip, shear, dt);
+            let n_cross_f = n.cross(f.force_on_i);
+            *force = f.force_on_i;
+            *torque_i = arm_i * n_cross_f;
+            *torque_j = arm_j * n_cross_f;
+            *normal = if f.normal == 0.0 { f64::MIN_POSITIVE } else { f.normal };
+        });
+}
+
+/// Adds every particle's share of the pair forces, in neighbour-list order.
+pub fn gather_pair_forces(
+    list: Res<NeighborList>,
+    contacts: Res<PairContacts>,
+    mut particles: Query<(&mut Force, &mut Torque), With<Particle>>,
+) {
+    let Some((mut force, mut torque)) = single_table(particles.contiguous_iter_mut().expect("dense particle table")) else {
+        return;
+    };
+    (force.bypass_change_detection().par_iter_mut(), torque.bypass_change_detection().par_iter_mut())
+        .into_par_iter()
+        .enumerate()
+        .with_min_len(512)
+        .for_each(|(p, (f, t))| {
+            let (mut fp, mut tp) = (DVec3::ZERO, DVec3::ZERO);
+            for k in list.first_start[p] as usize..list.first_start[p + 1] as usize {
+                if contacts.normal[k] != 0.0 {
+                    fp += contacts.force[k];
+                    tp += contacts.torque_first[k];
+                }
+            }
+            for &k in &list.second[list.second_start[p] as usize..list.second_start[p + 1] as usize] {
+                let k = k as usize;
+                if contacts.normal[k] != 0.0 {
+                    fp -= contacts.force[k];
+                    tp += contacts.torque_second[k];
+                }
+            }
+            f.0 += fp;
+            t.0 += tp;
+        });
+}
+
+/// Hertz-Mindlin between particles.
+pub struct ParticleContactPlugin;
+
+impl Plugin for ParticleContactPlugin {
+    fn name(&self) -> &'static str {
+        "particle_contact"
+    }
+    fn wanted(&self, scene: &Scene) -> Option<String> {
+        (scene.particle_count() > 1).then(|| "Hertz-Mindlin no-slip between particles".to_owned())
+    }
+    fn build(&self, _scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.init_resource::<PairContacts>();
+        schedule.add_systems((compute_pair_contacts, gather_pair_forces).chain().in_set(StepSet::Contact));
+        Ok(())
+    }
+}
+
+/// EDEM's constant directional torque: τ_i = −μ_r F_n R_i ω̂_i per contact (PHYSICS.md §1).
+pub fn apply_rolling_friction(
+    list: Res<NeighborList>,
+    contacts: Res<PairContacts>,
+    walls: Option<Res<crate::wall::WallContacts>>,
+    table: Res<InteractionTable>,
+    mut particles: Query<(&AngularVelocity, &Radius, &MaterialIndex, &mut Torque), With<Particle>>,
+) {
+    let Some((w, r, mat, mut torque)) = single_table(particles.contiguous_iter_mut().expect("dense particle table")) else {
+        return;
+    };
+    let walls = walls.as_deref();
+    torque.bypass_change_detection().par_iter_mut().enumerate().with_min_len(512).for_each(|(p, t)| {
+        let speed = w[p].0.length();
+        if speed == 0.0 {
+            return;
+        }
+        let mu_fn = |k: usize, other: usize| table.get(mat[p].0, mat[other].0).rolling_friction * contacts.normal[k].max(0.0);
+        let mut sum = 0.0;
+        for k in list.first_start[p] as usize..list.first_start[p + 1] as usize {
+            sum += mu_fn(k, list.pairs[k][1] as usize);
+        }
+        for &k in &list.second[list.second_start[p] as usize..list.second_start[p + 1] as usize] {
+            sum += mu_fn(k as usize, list.pairs[k as usize][0] as usize);
+        }
+        if let Some(walls) = walls {
+            sum += walls.rolling_load(p, mat[p].0, &table);
+        }
+        t.0 -= sum * r[p].0 / speed * w[p].0;
+    });
+}
+
+/// Rolling friction, only when some interaction has μ_r > 0.
+pub struct RollingFrictionPlugin;
+
+impl Plugin for RollingFrictionPlugin {
+    fn name(&self) -> &'static str {
+        "rolling_friction"
+    }
+    fn wanted(&self, scene: &Scene) -> Option<String> {
+        (scene.particle_count() > 0 && scene.interactions.any_rolling_friction())
+            .then(|| "some interaction has rolling_friction > 0".to_owned())
+    }
+    fn build(&self, _scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.init_resource::<NeighborList>();
+        world.init_resource::<PairContacts>();
+        let system = apply_rolling_friction.in_set(StepSet::Contact).after(gather_pair_forces);
+        schedule.add_systems(system.after(crate::wall::compute_wall_contacts));
+        Ok(())
+    }
+}

@@ -1,0 +1,163 @@
+//! Velocity Verlet for translation and rotation of spheres. Plugin: [`IntegratePlugin`].
+//!
+//! First half: v += (F/m + g) Δt/2, ω += (T/I) Δt/2, x += v Δt, then F and T are cleared for
+//! the force stages. Second half: the same kicks with the new forces, then the non-finite
+//! guard. Gravity is an acceleration applied in the kicks, not a force. Fixed particles are
+//! not integrated.
+
+use crate::components::*;
+use crate::particles::single_table;
+use crate::plugin::Plugin;
+use crate::scenario::Scene;
+use crate::schedule::StepSet;
+use crate::solver::{Blowup, BlowupReport, Clock, SolverParams};
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// One half-kick: v + (F/m + g) h, ω + (T/I) h.
+#[inline]
+pub fn half_kick(v: DVec3, w: DVec3, f: DVec3, t: DVec3, m: f64, i: f64, g: DVec3, h: f64) -> (DVec3, DVec3) {
+    (v + (f / m + g) * h, w + t / i * h)
+}
+
+type KickQuery<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static mut Position,
+        &'static mut Velocity,
+        &'static mut AngularVelocity,
+        &'static mut Force,
+        &'static mut Torque,
+        &'static Mass,
+        &'static MomentOfInertia,
+        &'static Motion,
+    ),
+    With<Particle>,
+>;
+
+/// First half-kick, drift, and clearing of forces.
+pub fn kick_and_drift(solver: Res<SolverParams>, mut particles: KickQuery) {
+    let Some((mut x, mut v, mut w, mut f, mut t, m, inertia, motion)) =
+        single_table(particles.contiguous_iter_mut().expect("dense particle table"))
+    else {
+        return;
+    };
+    let (dt, g) = (solver.dt, solver.gravity);
+    (
+        x.bypass_change_detection().par_iter_mut(),
+        v.bypass_change_detection().par_iter_mut(),
+        w.bypass_change_detection().par_iter_mut(),
+        f.bypass_change_detection().par_iter_mut(),
+        t.bypass_change_detection().par_iter_mut(),
+        m.par_iter(),
+        inertia.par_iter(),
+        motion.par_iter(),
+    )
+        .into_par_iter()
+        .with_min_len(1024)
+        .for_each(|(x, v, w, f, t, m, i, motion)| {
+            if *motion == Motion::Free {
+                (v.0, w.0) = half_kick(v.0, w.0, f.0, t.0, m.0, i.0, g, 0.5 * dt);
+                x.0 += v.0 * dt;
+            }
+            f.0 = DVec3::ZERO;
+            t.0 = DVec3::ZERO;
+        });
+}
+
+type FinalKickQuery<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static Position,
+        &'static mut Velocity,
+        &'static mut AngularVelocity,
+        &'static Force,
+        &'static Torque,
+        &'static Mass,
+        &'static MomentOfInertia,
+        &'static Motion,
+        &'static ParticleId,
+    ),
+    With<Particle>,
+>;
+
+/// Second half-kick; records the first particle whose state is no longer finite.
+pub fn final_kick(solver: Res<SolverParams>, clock: Res<Clock>, mut blowup: ResMut<Blowup>, mut particles: FinalKickQuery) {
+    let Some((x, mut v, mut w, f, t, m, inertia, motion, id)) =
+        single_table(particles.contiguous_iter_mut().expect("dense particle table"))
+    else {
+        return;
+    };
+    let (dt, g) = (solver.dt, solver.gravity);
+    let bad = (
+        v.bypass_change_detection().par_iter_mut(),
+        w.bypass_change_detection().par_iter_mut(),
+        f.par_iter(),
+        t.par_iter(),
+        m.par_iter(),
+        inertia.par_iter(),
+        motion.par_iter(),
+        x.par_iter(),
+    )
+        .into_par_iter()
+        .enumerate()
+        .with_min_len(1024)
+        .filter_map(|(k, (v, w, f, t, m, i, motion, x))| {
+            if *motion == Motion::Free {
+                (v.0, w.0) = half_kick(v.0, w.0, f.0, t.0, m.0, i.0, g, 0.5 * dt);
+            }
+            let finite = x.0.is_finite() && v.0.is_finite() && w.0.is_finite();
+            (!finite).then_some(k)
+        })
+        .min();
+    if let Some(k) = bad {
+        blowup.0 = Some(BlowupReport {
+            particle: id[k].0,
+            step: clock.step + 1,
+            time: clock.time + dt,
+            position: x[k].0,
+            velocity: v.bypass_change_detection()[k].0,
+        });
+    }
+}
+
+/// Advances simulated time by one step.
+pub fn advance_clock(solver: Res<SolverParams>, mut clock: ResMut<Clock>) {
+    clock.step += 1;
+    clock.time = clock.step as f64 * solver.dt;
+}
+
+/// Time integration; always on.
+pub struct IntegratePlugin;
+
+impl Plugin for IntegratePlugin {
+    fn name(&self) -> &'static str {
+        "integrate"
+    }
+    fn wanted(&self, scene: &Scene) -> Option<String> {
+        Some(format!("velocity Verlet, dt = {:.4e} s", scene.dt))
+    }
+    fn build(&self, _scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.init_resource::<Blowup>();
+        schedule.add_systems(kick_and_drift.in_set(StepSet::IntegrateFirst));
+        schedule.add_systems((final_kick, advance_clock).chain().in_set(StepSet::IntegrateFinal));
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn half_kicks_under_constant_force_are_exact() {
+        // Constant acceleration: two half-kicks of h = dt/2 give v = a t exactly.
+        let g = DVec3::new(0.0, 0.0, -9.81);
+        let (v, _) = half_kick(DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, 2.0, 1.0, g, 0.5e-3);
+        let (v, _) = half_kick(v, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, 2.0, 1.0, g, 0.5e-3);
+        assert_eq!(v, g * 1e-3);
+    }
+}

@@ -1,0 +1,26 @@
+//! flexdem: a discrete element method simulator for granular flows hitting flexible and
+//! rigid barriers, on bevy_ecs.
+//!
+//! Read [`schedule`] first: it lists the stages of one step. Each capability is a
+//! [`plugin::Plugin`] in its own folder (broad phase, contact, wall, integrate, spawn,
+//! diagnostics) that adds its systems only when the scenario needs them.
+#![warn(missing_docs)]
+
+pub mod broad_phase;
+pub mod components;
+pub mod contact;
+pub mod diagnostics;
+pub mod integrate;
+pub mod material;
+pub mod particles;
+pub mod plugin;
+pub mod scenario;
+pub mod schedule;
+pub mod sim;
+pub mod solver;
+pub mod spawn;
+pub mod timestep;
+pub mod wall;
+
+pub use scenario::Scene;
+pub use sim::{RunError, Simulation};

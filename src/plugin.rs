@@ -1,0 +1,30 @@
+//! Plugins: each capability looks at the scene and adds its systems only when needed.
+//!
+//! To add a capability, write one file with a type implementing [`Plugin`] and list it in
+//! [`all_plugins`]. `flexdem check` prints every enabled plugin with its reason.
+
+use crate::scenario::Scene;
+use bevy_ecs::prelude::*;
+
+/// A capability of the engine.
+pub trait Plugin {
+    /// Short name shown by `flexdem check`.
+    fn name(&self) -> &'static str;
+    /// Why the scene needs this plugin, or `None` if it does not.
+    fn wanted(&self, scene: &Scene) -> Option<String>;
+    /// Inserts resources and adds systems (each inside one [`crate::schedule::StepSet`]).
+    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String>;
+}
+
+/// Every plugin, in build order.
+pub fn all_plugins() -> Vec<Box<dyn Plugin>> {
+    vec![
+        Box::new(crate::spawn::SpawnPlugin),
+        Box::new(crate::integrate::IntegratePlugin),
+        Box::new(crate::broad_phase::BroadPhasePlugin),
+        Box::new(crate::contact::ParticleContactPlugin),
+        Box::new(crate::wall::WallContactPlugin),
+        Box::new(crate::contact::RollingFrictionPlugin),
+        Box::new(crate::diagnostics::CsvSeriesPlugin),
+    ]
+}

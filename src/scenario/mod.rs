@@ -1,0 +1,292 @@
+//! The scenario file: RON types (this file), parsing with located errors ([`load`]) and
+//! resolution into a runnable [`Scene`] ([`scene`]).
+//!
+//! Every struct rejects unknown fields; numbers that must be positive are checked while
+//! parsing, so the error points at the offending value. `scenarios/*.ron` are commented
+//! examples of every field.
+
+mod error;
+mod load;
+mod scene;
+
+pub use error::ScenarioError;
+pub use load::{load_file, parse_str};
+pub use scene::{Scene, SpawnBatch};
+
+use crate::contact::NormalForceClip;
+use glam::DVec3;
+use serde::{Deserialize, Deserializer};
+
+/// A whole scenario file.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name used for the output folder and the recording.
+    pub name: String,
+    /// Time stepping, gravity, threads.
+    pub solver: Solver,
+    /// Materials of particles and walls.
+    pub materials: Vec<MaterialSpec>,
+    /// Friction and restitution of every material pair that can touch.
+    #[serde(default)]
+    pub interactions: Vec<InteractionSpec>,
+    /// Particle generators, spawned at their start time.
+    #[serde(default)]
+    pub generators: Vec<GeneratorSpec>,
+    /// Rigid walls.
+    #[serde(default)]
+    pub walls: Vec<WallSpec>,
+    /// What the run writes.
+    #[serde(default)]
+    pub outputs: Vec<OutputSpec>,
+}
+
+/// Solver settings.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Solver {
+    /// Time step.
+    pub dt: TimeStep,
+    /// Simulated duration, s.
+    #[serde(deserialize_with = "positive")]
+    pub duration: f64,
+    /// Gravity vector, m/s² (tilt it to model a slope).
+    #[serde(default)]
+    pub gravity: DVec3,
+    /// Worker threads; 0 = all cores.
+    #[serde(default)]
+    pub threads: usize,
+    /// Verlet skin, m; default 0.4 × the smallest radius.
+    #[serde(default, deserialize_with = "positive_opt")]
+    pub skin: Option<f64>,
+    /// Accept a step above the stability limit (for stability tests only).
+    #[serde(default)]
+    pub allow_unstable_dt: bool,
+    /// Normal force clipping (default: unclipped, as EDEM).
+    #[serde(default)]
+    pub normal_force: NormalForceClip,
+}
+
+/// How the time step is chosen.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+pub enum TimeStep {
+    /// Absolute step, s.
+    Fixed(#[serde(deserialize_with = "positive")] f64),
+    /// Fraction of the Rayleigh step of the smallest particle (EDEM users: 0.1–0.4).
+    RayleighFraction(#[serde(deserialize_with = "positive")] f64),
+}
+
+/// A material. Give exactly one of `youngs_modulus` and `shear_modulus`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    /// Name referred to by generators, walls and interactions.
+    pub name: String,
+    /// Density, kg/m³.
+    #[serde(deserialize_with = "positive")]
+    pub density: f64,
+    /// Young's modulus E, Pa.
+    #[serde(default, deserialize_with = "positive_opt")]
+    pub youngs_modulus: Option<f64>,
+    /// Shear modulus G, Pa.
+    #[serde(default, deserialize_with = "positive_opt")]
+    pub shear_modulus: Option<f64>,
+    /// Poisson ratio ν, −1 < ν < 0.5.
+    pub poisson: f64,
+}
+
+/// Contact properties of a material pair.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InteractionSpec {
+    /// The two material names (order does not matter).
+    pub between: (String, String),
+    /// Static friction coefficient μ_s.
+    #[serde(deserialize_with = "non_negative")]
+    pub friction: f64,
+    /// Rolling friction coefficient μ_r (0 = off).
+    #[serde(default, deserialize_with = "non_negative")]
+    pub rolling_friction: f64,
+    /// Coefficient of restitution, 0 < e ≤ 1.
+    #[serde(deserialize_with = "unit_interval")]
+    pub restitution: f64,
+}
+
+/// A particle generator: what to make (`layout`) and the fields every layout shares.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeneratorSpec {
+    /// Name of the group (structure) these particles form, for diagnostics.
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Material name.
+    pub material: String,
+    /// Initial velocity, m/s.
+    #[serde(default)]
+    pub velocity: DVec3,
+    /// Fixed particles never move.
+    #[serde(default)]
+    pub fixed: bool,
+    /// Simulated time at which the particles appear, s.
+    #[serde(default, deserialize_with = "non_negative")]
+    pub start_time: f64,
+    /// Where the spheres go.
+    pub layout: Layout,
+}
+
+/// Particle layouts.
+#[derive(Clone, Debug, Deserialize)]
+pub enum Layout {
+    /// A simple cubic block: centres at origin + (i sx, j sy, k sz).
+    Lattice {
+        /// Sphere radius, m.
+        #[serde(deserialize_with = "positive")]
+        radius: f64,
+        /// Centre of the first sphere, m.
+        origin: DVec3,
+        /// Centre spacing along x, y, z, m.
+        spacing: DVec3,
+        /// Number of spheres along x, y, z.
+        count: (u32, u32, u32),
+    },
+    /// Random non-overlapping spheres in a box (random sequential addition).
+    RandomBox {
+        /// Smallest radius, m.
+        #[serde(deserialize_with = "positive")]
+        radius_min: f64,
+        /// Largest radius, m (uniform in between).
+        #[serde(deserialize_with = "positive")]
+        radius_max: f64,
+        /// Number of spheres.
+        count: u32,
+        /// Box corner with the smallest coordinates, m.
+        min: DVec3,
+        /// Box corner with the largest coordinates, m.
+        max: DVec3,
+        /// Random seed.
+        #[serde(default)]
+        seed: u64,
+    },
+    /// Explicitly listed spheres.
+    List(Vec<ListedParticle>),
+}
+
+/// One explicitly listed sphere.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ListedParticle {
+    /// Centre, m.
+    pub position: DVec3,
+    /// Radius, m.
+    #[serde(deserialize_with = "positive")]
+    pub radius: f64,
+    /// Initial velocity, m/s (added to the generator's).
+    #[serde(default)]
+    pub velocity: DVec3,
+    /// Initial angular velocity, rad/s.
+    #[serde(default)]
+    pub angular_velocity: DVec3,
+}
+
+/// A rigid wall.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// Name (for diagnostics).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Material name.
+    pub material: String,
+    /// Prescribed translational velocity, m/s.
+    #[serde(default)]
+    pub velocity: DVec3,
+    /// Geometry.
+    pub shape: WallShapeSpec,
+}
+
+/// Wall geometry.
+#[derive(Clone, Debug, Deserialize)]
+pub enum WallShapeSpec {
+    /// Infinite plane; particles live on the side the normal points to.
+    Plane {
+        /// A point on the plane, m.
+        point: DVec3,
+        /// Normal pointing into the particle side.
+        normal: DVec3,
+    },
+    /// Finite rectangle (two-sided): corner `origin`, edges `u` and `v`.
+    Rectangle {
+        /// One corner, m.
+        origin: DVec3,
+        /// First edge vector, m.
+        u: DVec3,
+        /// Second edge vector, m (perpendicular to `u`).
+        v: DVec3,
+    },
+    /// Triangle mesh given inline.
+    Mesh {
+        /// Vertex positions, m.
+        vertices: Vec<DVec3>,
+        /// Vertex index triples.
+        triangles: Vec<(u32, u32, u32)>,
+    },
+    /// Triangle mesh from an ASCII or binary STL file, relative to the scenario file.
+    Stl {
+        /// Path of the STL file.
+        file: String,
+        /// Scale applied to the coordinates (e.g. 0.001 for millimetres).
+        #[serde(default = "one", deserialize_with = "positive")]
+        scale: f64,
+        /// Offset added after scaling, m.
+        #[serde(default)]
+        offset: DVec3,
+    },
+}
+
+/// Outputs of a run.
+#[derive(Clone, Debug, Deserialize)]
+pub enum OutputSpec {
+    /// CSV of global series (time, kinetic energies, contact count).
+    Csv {
+        /// File name inside the run folder.
+        file: String,
+        /// Sampling interval of simulated time, s.
+        #[serde(deserialize_with = "positive")]
+        interval: f64,
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn positive<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    let v = f64::deserialize(d)?;
+    if v > 0.0 && v.is_finite() {
+        Ok(v)
+    } else {
+        Err(serde::de::Error::custom(format!("expected a positive number, found {v}")))
+    }
+}
+
+fn positive_opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    positive(d).map(Some)
+}
+
+fn non_negative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    let v = f64::deserialize(d)?;
+    if v >= 0.0 && v.is_finite() {
+        Ok(v)
+    } else {
+        Err(serde::de::Error::custom(format!("expected a number ≥ 0, found {v}")))
+    }
+}
+
+fn unit_interval<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    let v = f64::deserialize(d)?;
+    if v > 0.0 && v <= 1.0 {
+        Ok(v)
+    } else {
+        Err(serde::de::Error::custom(format!("expected a number in (0, 1], found {v}")))
+    }
+}

@@ -1,0 +1,261 @@
+//! Resolving a parsed [`Scenario`] into a [`Scene`]: names to indices, generators to
+//! particles, STL files to meshes, and the time step checked against its limit.
+
+use super::load::Source;
+use super::{Layout, MaterialSpec, Scenario, ScenarioError, TimeStep, WallShapeSpec};
+use crate::components::{AngularVelocity, GroupIndex, Motion, ParticleBundle, Velocity};
+use crate::material::{InteractionProps, InteractionTable, Material, MaterialTable};
+use crate::spawn::generators::{self, Placed};
+use crate::timestep::rayleigh_time_step;
+use crate::wall::{TriMesh, Wall, WallShape};
+use glam::DVec3;
+use std::path::Path;
+use std::sync::Arc;
+
+/// Particles that appear together at one simulated time.
+#[derive(Clone, Debug)]
+pub struct SpawnBatch {
+    /// Simulated time of appearance, s.
+    pub start_time: f64,
+    /// The particles (ids assigned in scenario order).
+    pub particles: Vec<ParticleBundle>,
+}
+
+/// A validated, resolved scenario: everything the plugins need to build the step.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The scenario as written.
+    pub scenario: Scenario,
+    /// Materials of particles and walls.
+    pub materials: MaterialTable,
+    /// Pair coefficients.
+    pub interactions: InteractionTable,
+    /// Generator outputs, in order of start time.
+    pub spawns: Vec<SpawnBatch>,
+    /// Group names, indexed by [`GroupIndex`].
+    pub groups: Vec<String>,
+    /// Resolved walls.
+    pub walls: Vec<Wall>,
+    /// Smallest Rayleigh step over the particle kinds, s (∞ without particles).
+    pub rayleigh_dt: f64,
+    /// The time step the run uses, s.
+    pub dt: f64,
+    /// Verlet skin, m.
+    pub skin: f64,
+    /// Folder the run writes its outputs to (default `runs/<name>`).
+    pub out_dir: std::path::PathBuf,
+}
+
+impl Scene {
+    /// Reads, parses and resolves a scenario file.
+    pub fn load(path: &Path) -> Result<Scene, ScenarioError> {
+        let (scenario, source) = super::load_file(path)?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Scene::resolve(scenario, &source, base)
+    }
+
+    /// Parses and resolves scenario text (`file` names it in errors; relative asset paths
+    /// are taken from `base`).
+    pub fn from_str(file: &str, text: &str, base: &Path) -> Result<Scene, ScenarioError> {
+        let scenario = super::parse_str(file, text)?;
+        Scene::resolve(scenario, &Source { file: file.to_owned(), text: text.to_owned() }, base)
+    }
+
+    /// Resolves a parsed scenario.
+    pub fn resolve(scenario: Scenario, src: &Source, base: &Path) -> Result<Scene, ScenarioError> {
+        let materials = resolve_materials(&scenario.materials, src)?;
+        let index_of = |name: &str| materials.materials.iter().position(|m| m.name == name).map(|i| i as u16);
+        let need = |name: &str, what: &str| {
+            index_of(name).ok_or_else(|| {
+                src.error_at(&format!("\"{name}\""), format!("{what} uses the material \"{name}\", which is not defined"))
+                    .with_hint(format!(
+                        "defined materials: {}",
+                        materials.materials.iter().map(|m| format!("\"{}\"", m.name)).collect::<Vec<_>>().join(", ")
+                    ))
+            })
+        };
+
+        // Generators → spawn batches.
+        let mut groups = vec!["default".to_owned()];
+        let mut batches: Vec<SpawnBatch> = Vec::new();
+        let mut particle_materials = Vec::new();
+        let mut rayleigh_dt = f64::INFINITY;
+        let mut next_id = 0u32;
+        for (g, generator) in scenario.generators.iter().enumerate() {
+            let material = need(&generator.material, "a generator")?;
+            let m = &materials.materials[material as usize];
+            let placed: Vec<Placed> = match &generator.layout {
+                Layout::Lattice { radius, origin, spacing, count } => generators::lattice(*radius, *origin, *spacing, *count),
+                Layout::RandomBox { radius_min, radius_max, count, min, max, seed } => {
+                    if radius_min > radius_max || (*max - *min).min_element() < 2.0 * radius_max {
+                        return Err(src.error_at("RandomBox", "RandomBox needs radius_min ≤ radius_max and a box wider than 2 radius_max"));
+                    }
+                    generators::random_box(*radius_min, *radius_max, *count, *min, *max, *seed)
+                        .map_err(|e| src.error_at("RandomBox", e))?
+                }
+                Layout::List(list) => list
+                    .iter()
+                    .map(|p| Placed { position: p.position, radius: p.radius, velocity: p.velocity, angular_velocity: p.angular_velocity })
+                    .collect(),
+            };
+            let group = match &generator.name {
+                Some(name) => {
+                    groups.push(name.clone());
+                    (groups.len() - 1) as u16
+                }
+                None => 0,
+            };
+            if !particle_materials.contains(&material) {
+                particle_materials.push(material);
+            }
+            let particles: Vec<ParticleBundle> = placed
+                .iter()
+                .map(|p| {
+                    rayleigh_dt = rayleigh_dt.min(rayleigh_time_step(p.radius, m.density, m.shear_modulus, m.poisson));
+                    let mut b = ParticleBundle::sphere(next_id, p.position, p.radius, m.density, material);
+                    next_id += 1;
+                    b.group = GroupIndex(group);
+                    b.motion = if generator.fixed { Motion::Fixed } else { Motion::Free };
+                    if !generator.fixed {
+                        b.velocity = Velocity(generator.velocity + p.velocity);
+                        b.angular_velocity = AngularVelocity(p.angular_velocity);
+                    }
+                    b
+                })
+                .collect();
+            if particles.is_empty() {
+                continue;
+            }
+            let _ = g;
+            batches.push(SpawnBatch { start_time: generator.start_time, particles });
+        }
+        batches.sort_by(|a, b| a.start_time.total_cmp(&b.start_time));
+
+        // Walls.
+        let mut walls = Vec::new();
+        let mut wall_materials = Vec::new();
+        for (w, spec) in scenario.walls.iter().enumerate() {
+            let material = need(&spec.material, "a wall")?;
+            wall_materials.push(material);
+            let shape = resolve_shape(&spec.shape, src, base)?;
+            walls.push(Wall {
+                name: spec.name.clone().unwrap_or_else(|| format!("wall{w}")),
+                material,
+                shape,
+                velocity: spec.velocity,
+            });
+        }
+
+        // Interactions: every pair that can touch must be given.
+        let n = materials.materials.len();
+        let mut props: Vec<Option<InteractionProps>> = vec![None; n * n];
+        for spec in &scenario.interactions {
+            let a = need(&spec.between.0, "an interaction")? as usize;
+            let b = need(&spec.between.1, "an interaction")? as usize;
+            let p = InteractionProps { friction: spec.friction, rolling_friction: spec.rolling_friction, restitution: spec.restitution };
+            props[a * n + b] = Some(p);
+            props[b * n + a] = Some(p);
+        }
+        for &a in &particle_materials {
+            for &b in particle_materials.iter().chain(&wall_materials) {
+                if props[a as usize * n + b as usize].is_none() {
+                    let (na, nb) = (&materials.materials[a as usize].name, &materials.materials[b as usize].name);
+                    return Err(src
+                        .error_at("interactions", format!("no interaction is given between \"{na}\" and \"{nb}\", which can touch"))
+                        .with_hint(format!("add (between: (\"{na}\", \"{nb}\"), friction: 0.5, restitution: 0.5) to interactions")));
+                }
+            }
+        }
+        let fallback = InteractionProps { friction: 0.0, rolling_friction: 0.0, restitution: 1.0 };
+        let interactions = InteractionTable::new(&materials.materials, |a, b| props[a * n + b].unwrap_or(fallback));
+
+        // Time step.
+        let solver = &scenario.solver;
+        let dt = match solver.dt {
+            TimeStep::Fixed(dt) => dt,
+            TimeStep::RayleighFraction(f) if rayleigh_dt.is_finite() => f * rayleigh_dt,
+            TimeStep::RayleighFraction(_) => {
+                return Err(src.error_at("RayleighFraction", "RayleighFraction needs particles to define the Rayleigh step")
+                    .with_hint("give the step as Fixed(seconds)"));
+            }
+        };
+        if dt > rayleigh_dt && !solver.allow_unstable_dt {
+            return Err(src
+                .error_at("dt", format!("the time step {dt:.4e} s is above the Rayleigh limit {rayleigh_dt:.4e} s: the run would be unstable"))
+                .with_hint(format!(
+                    "use dt: RayleighFraction(0.2) (= {:.3e} s) or smaller; set allow_unstable_dt: true only to test instability",
+                    0.2 * rayleigh_dt
+                )));
+        }
+        let r_min = batches.iter().flat_map(|b| &b.particles).map(|p| p.radius.0).fold(f64::INFINITY, f64::min);
+        let skin = solver.skin.unwrap_or(if r_min.is_finite() { 0.4 * r_min } else { 0.01 });
+
+        let out_dir = Path::new("runs").join(&scenario.name);
+        Ok(Scene { scenario, materials, interactions, spawns: batches, groups, walls, rayleigh_dt, dt, skin, out_dir })
+    }
+
+    /// Total number of particles over all spawn batches.
+    pub fn particle_count(&self) -> usize {
+        self.spawns.iter().map(|b| b.particles.len()).sum()
+    }
+
+    /// Number of steps that cover the duration.
+    pub fn step_count(&self) -> u64 {
+        (self.scenario.solver.duration / self.dt).round().max(1.0) as u64
+    }
+}
+
+fn resolve_materials(specs: &[MaterialSpec], src: &Source) -> Result<MaterialTable, ScenarioError> {
+    let mut materials = Vec::new();
+    for (i, m) in specs.iter().enumerate() {
+        let at = format!("\"{}\"", m.name);
+        if specs[..i].iter().any(|o| o.name == m.name) {
+            return Err(src.error_at(&at, format!("the material \"{}\" is defined twice", m.name)));
+        }
+        if m.youngs_modulus.is_some() == m.shear_modulus.is_some() {
+            return Err(src
+                .error_at(&at, format!("the material \"{}\" needs exactly one of youngs_modulus and shear_modulus", m.name))
+                .with_hint("G = E / (2 (1 + ν)) is derived from the other"));
+        }
+        if !(m.poisson > -1.0 && m.poisson < 0.5) {
+            return Err(src.error_at(&at, format!("the Poisson ratio of \"{}\" is {}, expected −1 < ν < 0.5", m.name, m.poisson)));
+        }
+        materials.push(Material::new(&m.name, m.density, m.youngs_modulus, m.shear_modulus, m.poisson));
+    }
+    Ok(MaterialTable { materials })
+}
+
+fn resolve_shape(spec: &WallShapeSpec, src: &Source, base: &Path) -> Result<WallShape, ScenarioError> {
+    Ok(match spec {
+        WallShapeSpec::Plane { point, normal } => {
+            if normal.length() == 0.0 {
+                return Err(src.error_at("normal", "a plane normal must not be zero"));
+            }
+            WallShape::Plane { point: *point, normal: normal.normalize() }
+        }
+        WallShapeSpec::Rectangle { origin, u, v } => {
+            if u.cross(*v).length() == 0.0 {
+                return Err(src.error_at("Rectangle", "the rectangle edges u and v must not be parallel or zero"));
+            }
+            WallShape::Rectangle { origin: *origin, u: *u, v: *v }
+        }
+        WallShapeSpec::Mesh { vertices, triangles } => {
+            let soup: Option<Vec<[DVec3; 3]>> = triangles
+                .iter()
+                .map(|&(a, b, c)| Some([*vertices.get(a as usize)?, *vertices.get(b as usize)?, *vertices.get(c as usize)?]))
+                .collect();
+            let soup = soup.ok_or_else(|| src.error_at("triangles", format!("a triangle refers to a vertex beyond the {} given", vertices.len())))?;
+            WallShape::Mesh(Arc::new(TriMesh::weld(&soup)))
+        }
+        WallShapeSpec::Stl { file, scale, offset } => {
+            let path = base.join(file);
+            let bytes = std::fs::read(&path)
+                .map_err(|e| src.error_at(&format!("\"{file}\""), format!("cannot read the STL file {}: {e}", path.display())))?;
+            let mut mesh = crate::wall::parse_stl(&bytes).map_err(|e| src.error_at(&format!("\"{file}\""), format!("{}: {e}", path.display())))?;
+            for v in &mut mesh.vertices {
+                *v = *v * *scale + *offset;
+            }
+            WallShape::Mesh(Arc::new(mesh))
+        }
+    })
+}

@@ -1,0 +1,129 @@
+//! A runnable simulation: the ECS world and the step schedule the plugins built for a scene.
+
+use crate::components::*;
+use crate::plugin::all_plugins;
+use crate::scenario::Scene;
+use crate::schedule::new_step_schedule;
+use crate::solver::{Blowup, BlowupReport, Clock, SolverParams};
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+use std::fmt;
+
+/// Why a run stopped early.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunError {
+    /// A particle's state became NaN or infinite.
+    NonFinite(BlowupReport),
+}
+
+impl fmt::Display for RunError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RunError::NonFinite(r) => write!(
+                f,
+                "the state of particle {} became non-finite at step {} (t = {:.6e} s): position {:?}, velocity {:?}. \
+                 The run is unstable: lower the time step (see `flexdem check`)",
+                r.particle, r.step, r.time, r.position.to_array(), r.velocity.to_array()
+            ),
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+/// Snapshot of one particle, for tests and comparisons.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParticleState {
+    /// Stable id.
+    pub id: u32,
+    /// Position, m.
+    pub position: DVec3,
+    /// Velocity, m/s.
+    pub velocity: DVec3,
+    /// Angular velocity, rad/s.
+    pub angular_velocity: DVec3,
+    /// Radius, m.
+    pub radius: f64,
+    /// Mass, kg.
+    pub mass: f64,
+}
+
+/// The world, its step schedule and what the plugins enabled.
+pub struct Simulation {
+    /// The ECS world (particles, walls, resources).
+    pub world: World,
+    schedule: Schedule,
+    /// Enabled plugins with the reason each is on.
+    pub enabled: Vec<(&'static str, String)>,
+    /// Steps the scenario's duration covers.
+    pub total_steps: u64,
+}
+
+impl Simulation {
+    /// Builds the world and the schedule for a scene.
+    pub fn new(scene: &Scene) -> Result<Self, String> {
+        let mut world = World::new();
+        let solver = &scene.scenario.solver;
+        world.insert_resource(SolverParams { dt: scene.dt, gravity: solver.gravity, clip: solver.normal_force });
+        world.insert_resource(Clock::default());
+        world.insert_resource(scene.materials.clone());
+        world.insert_resource(scene.interactions.clone());
+        let mut schedule = new_step_schedule();
+        let mut enabled = Vec::new();
+        for plugin in all_plugins() {
+            if let Some(reason) = plugin.wanted(scene) {
+                plugin.build(scene, &mut world, &mut schedule)?;
+                enabled.push((plugin.name(), reason));
+            }
+        }
+        schedule.initialize(&mut world).map_err(|e| format!("the step schedule is inconsistent: {e}"))?;
+        Ok(Self { world, schedule, enabled, total_steps: scene.step_count() })
+    }
+
+    /// Runs one step.
+    pub fn step(&mut self) -> Result<(), RunError> {
+        self.schedule.run(&mut self.world);
+        match &self.world.resource::<Blowup>().0 {
+            Some(report) => Err(RunError::NonFinite(report.clone())),
+            None => Ok(()),
+        }
+    }
+
+    /// Runs `n` steps, calling `progress` after each.
+    pub fn run_steps(&mut self, n: u64, mut progress: impl FnMut(&Clock)) -> Result<(), RunError> {
+        for _ in 0..n {
+            self.step()?;
+            progress(self.world.resource::<Clock>());
+        }
+        Ok(())
+    }
+
+    /// The clock.
+    pub fn clock(&self) -> Clock {
+        *self.world.resource::<Clock>()
+    }
+
+    /// System names in the order one step runs them.
+    pub fn system_names(&self) -> Vec<String> {
+        self.schedule
+            .systems()
+            .map(|it| it.map(|(_, s)| short_name(&s.name().to_string())).collect())
+            .unwrap_or_default()
+    }
+
+    /// All particles, sorted by id.
+    pub fn particles(&mut self) -> Vec<ParticleState> {
+        let mut q = self.world.query_filtered::<(&ParticleId, &Position, &Velocity, &AngularVelocity, &Radius, &Mass), With<Particle>>();
+        let mut out: Vec<ParticleState> = q
+            .iter(&self.world)
+            .map(|(id, x, v, w, r, m)| ParticleState { id: id.0, position: x.0, velocity: v.0, angular_velocity: w.0, radius: r.0, mass: m.0 })
+            .collect();
+        out.sort_by_key(|p| p.id);
+        out
+    }
+}
+
+/// `flexdem::contact::compute_pair_contacts` → `contact::compute_pair_contacts`.
+fn short_name(full: &str) -> String {
+    full.strip_prefix("flexdem::").unwrap_or(full).to_owned()
+}

@@ -1,0 +1,122 @@
+//! Particle layouts: where a generator puts its spheres (plain functions, no ECS).
+
+use glam::DVec3;
+use rustc_hash::FxHashMap;
+
+/// One sphere to be spawned.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Placed {
+    /// Centre, m.
+    pub position: DVec3,
+    /// Radius, m.
+    pub radius: f64,
+    /// Initial velocity, m/s.
+    pub velocity: DVec3,
+    /// Initial angular velocity, rad/s.
+    pub angular_velocity: DVec3,
+}
+
+impl Placed {
+    /// A sphere at rest.
+    pub fn at(position: DVec3, radius: f64) -> Self {
+        Self { position, radius, velocity: DVec3::ZERO, angular_velocity: DVec3::ZERO }
+    }
+}
+
+/// Simple cubic lattice, x fastest.
+pub fn lattice(radius: f64, origin: DVec3, spacing: DVec3, count: (u32, u32, u32)) -> Vec<Placed> {
+    let mut out = Vec::with_capacity((count.0 * count.1 * count.2) as usize);
+    for k in 0..count.2 {
+        for j in 0..count.1 {
+            for i in 0..count.0 {
+                let offset = DVec3::new(i as f64, j as f64, k as f64) * spacing;
+                out.push(Placed::at(origin + offset, radius));
+            }
+        }
+    }
+    out
+}
+
+/// SplitMix64: a tiny, well-mixed generator; the seed fully determines the packing.
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// Random sequential addition of non-overlapping spheres fully inside the box [min, max].
+/// Gives up after 1000 × count attempts with a message saying how many fitted.
+pub fn random_box(radius_min: f64, radius_max: f64, count: u32, min: DVec3, max: DVec3, seed: u64) -> Result<Vec<Placed>, String> {
+    let mut rng = SplitMix64(seed);
+    let cell = 2.0 * radius_max;
+    let key = |x: DVec3| ((x.x / cell).floor() as i64, (x.y / cell).floor() as i64, (x.z / cell).floor() as i64);
+    let mut grid: FxHashMap<(i64, i64, i64), Vec<u32>> = FxHashMap::default();
+    let mut out: Vec<Placed> = Vec::with_capacity(count as usize);
+    let max_attempts = 1000 * count as u64;
+    let mut attempts = 0u64;
+    while out.len() < count as usize {
+        attempts += 1;
+        if attempts > max_attempts {
+            return Err(format!(
+                "only {} of {count} spheres fit without overlap after {max_attempts} attempts; enlarge the box or lower the count",
+                out.len()
+            ));
+        }
+        let r = radius_min + (radius_max - radius_min) * rng.next_f64();
+        let lo = min + DVec3::splat(r);
+        let hi = max - DVec3::splat(r);
+        let x = lo + (hi - lo) * DVec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64());
+        let c = key(x);
+        let overlaps = (-1..=1).any(|dz| {
+            (-1..=1).any(|dy| {
+                (-1..=1).any(|dx| {
+                    grid.get(&(c.0 + dx, c.1 + dy, c.2 + dz)).is_some_and(|list| {
+                        list.iter().any(|&k| {
+                            let o = &out[k as usize];
+                            o.position.distance_squared(x) < (o.radius + r).powi(2)
+                        })
+                    })
+                })
+            })
+        });
+        if !overlaps {
+            grid.entry(c).or_default().push(out.len() as u32);
+            out.push(Placed::at(x, r));
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lattice_positions() {
+        let p = lattice(0.1, DVec3::new(0.6, 0.155, 0.11), DVec3::splat(0.21), (25, 20, 20));
+        assert_eq!(p.len(), 10_000);
+        assert_eq!(p[1].position, DVec3::new(0.6 + 0.21, 0.155, 0.11));
+        assert!((p[9999].position - DVec3::new(0.6 + 24.0 * 0.21, 0.155 + 19.0 * 0.21, 0.11 + 19.0 * 0.21)).length() < 1e-12);
+    }
+
+    #[test]
+    fn random_box_has_no_overlap_and_is_reproducible() {
+        let a = random_box(0.01, 0.02, 300, DVec3::ZERO, DVec3::splat(0.4), 7).unwrap();
+        let b = random_box(0.01, 0.02, 300, DVec3::ZERO, DVec3::splat(0.4), 7).unwrap();
+        assert_eq!(a, b);
+        for i in 0..a.len() {
+            assert!(a[i].position.min_element() >= a[i].radius && a[i].position.max_element() <= 0.4 - a[i].radius);
+            for j in i + 1..a.len() {
+                assert!(a[i].position.distance(a[j].position) >= a[i].radius + a[j].radius);
+            }
+        }
+        assert!(random_box(0.1, 0.1, 1000, DVec3::ZERO, DVec3::splat(0.4), 1).is_err());
+    }
+}

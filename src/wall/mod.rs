@@ -1,0 +1,339 @@
+//! Rigid walls: planes, rectangles and triangle meshes, optionally moving at a prescribed
+//! velocity. Plugin: [`WallContactPlugin`]; geometry in [`geometry`] and [`mesh_contact`].
+//!
+//! Each particle keeps a candidate list of wall elements within the skin, rebuilt when the
+//! particles plus the walls have moved more than half the skin; each step then evaluates
+//! Hertz-Mindlin (wall side: infinite mass, R* = R_i, the wall material's E and ν) for the
+//! candidates only.
+
+pub mod geometry;
+pub mod mesh_contact;
+mod shape;
+mod stl;
+
+pub use shape::{TriMesh, Wall, WallOffset, WallShape};
+pub use stl::parse_stl;
+
+use crate::broad_phase::{carry_over, grid::max_displacement_sq, group_starts, NEW_PAIR};
+use crate::components::*;
+use crate::contact::{hertz_mindlin, ContactPoint};
+use crate::material::InteractionTable;
+use crate::particles::single_table;
+use crate::plugin::Plugin;
+use crate::scenario::Scene;
+use crate::schedule::StepSet;
+use crate::solver::SolverParams;
+use bevy_ecs::prelude::*;
+use geometry::closest_point_on_rectangle;
+use glam::DVec3;
+use mesh_contact::{dedup_mesh_hits, triangle_hit, TriangleHit};
+use rayon::prelude::*;
+
+/// Position of a wall in the scenario's wall list.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct WallIndex(pub u16);
+
+/// Candidate (wall, element) pairs per particle, with their contact history.
+#[derive(Resource, Debug, Default)]
+pub struct WallContacts {
+    /// Skin, m.
+    pub skin: f64,
+    /// `keys[start[p]..start[p + 1]]` are particle p's candidates (wall, element), ascending.
+    pub start: Vec<u32>,
+    /// Candidate keys.
+    pub keys: Vec<(u16, u32)>,
+    /// Tangential history per candidate, m.
+    pub shear: Vec<DVec3>,
+    /// Normal force per candidate, N (0 when not touching or not counted).
+    pub normal: Vec<f64>,
+    /// Material of each wall.
+    pub wall_material: Vec<u16>,
+    reference: Vec<DVec3>,
+    wall_reference: Vec<DVec3>,
+    /// Number of rebuilds.
+    pub generation: u64,
+}
+
+impl WallContacts {
+    /// Σ μ_r F_n over particle p's wall contacts (for rolling friction).
+    pub fn rolling_load(&self, p: usize, material: u16, table: &InteractionTable) -> f64 {
+        if self.start.len() <= p + 1 {
+            return 0.0;
+        }
+        (self.start[p] as usize..self.start[p + 1] as usize)
+            .map(|k| table.get(material, self.wall_material[self.keys[k].0 as usize]).rolling_friction * self.normal[k].max(0.0))
+            .sum()
+    }
+
+    /// Number of touching particle–wall contacts.
+    pub fn touching(&self) -> usize {
+        self.normal.iter().filter(|f| **f != 0.0).count()
+    }
+
+    fn is_stale(&self, positions: &[Position], walls: &[(&Wall, DVec3)]) -> bool {
+        if positions.len() != self.reference.len() || walls.len() != self.wall_reference.len() {
+            return true;
+        }
+        let wall_moved = walls.iter().zip(&self.wall_reference).map(|((_, o), r)| o.distance(*r)).fold(0.0, f64::max);
+        let particle_moved = max_displacement_sq(positions, &self.reference).sqrt();
+        particle_moved + wall_moved > 0.5 * self.skin
+    }
+
+    fn rebuild(&mut self, positions: &[Position], radii: &[Radius], walls: &[(&Wall, DVec3)]) {
+        const CHUNK: usize = 512;
+        let n = positions.len();
+        let skin = self.skin;
+        let lists: Vec<Vec<(u32, (u16, u32))>> = (0..n.div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let mut out = Vec::new();
+                for p in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                    let (x, reach) = (positions[p].0, radii[p].0 + skin);
+                    for (w, (wall, offset)) in walls.iter().enumerate() {
+                        for e in 0..wall.shape.element_count() {
+                            if distance_to_element(&wall.shape, e as u32, *offset, x) < reach {
+                                out.push((p as u32, (w as u16, e as u32)));
+                            }
+                        }
+                    }
+                }
+                out
+            })
+            .collect();
+        let flat: Vec<(u32, (u16, u32))> = lists.concat();
+        let start = group_starts(n, flat.iter().map(|c| c.0));
+        let keys: Vec<(u16, u32)> = flat.iter().map(|c| c.1).collect();
+        let carried = carry_over(&self.keys, &self.start, &keys, &start);
+        self.shear = carried.iter().map(|&k| if k == NEW_PAIR { DVec3::ZERO } else { self.shear[k as usize] }).collect();
+        self.normal = vec![0.0; keys.len()];
+        self.keys = keys;
+        self.start = start;
+        self.reference = positions.iter().map(|p| p.0).collect();
+        self.wall_reference = walls.iter().map(|(_, o)| *o).collect();
+        self.generation += 1;
+    }
+}
+
+/// Distance from `x` to element `e` of a wall (signed for planes: negative behind).
+fn distance_to_element(shape: &WallShape, e: u32, offset: DVec3, x: DVec3) -> f64 {
+    match shape {
+        WallShape::Plane { point, normal } => (x - (*point + offset)).dot(*normal),
+        WallShape::Rectangle { origin, u, v } => closest_point_on_rectangle(x, *origin + offset, *u, *v).distance(x),
+        WallShape::Mesh(mesh) => triangle_hit(mesh, e, offset, x).0.distance(x),
+    }
+}
+
+/// Contact normal (from the particle towards the wall) and overlap, if touching.
+fn plane_or_rectangle_contact(shape: &WallShape, offset: DVec3, x: DVec3, r: f64) -> Option<(DVec3, f64)> {
+    match shape {
+        WallShape::Plane { point, normal } => {
+            let d = (x - (*point + offset)).dot(*normal);
+            (d < r).then_some((-*normal, r - d))
+        }
+        WallShape::Rectangle { origin, u, v } => {
+            let q = closest_point_on_rectangle(x, *origin + offset, *u, *v);
+            toward(q, x, r, u.cross(*v).normalize())
+        }
+        WallShape::Mesh(_) => None,
+    }
+}
+
+/// Normal from x towards q and the overlap r − |q − x|, if positive.
+fn toward(q: DVec3, x: DVec3, r: f64, fallback_normal: DVec3) -> Option<(DVec3, f64)> {
+    let d = q - x;
+    let dist = d.length();
+    if dist >= r {
+        return None;
+    }
+    let n = if dist > 0.0 { d / dist } else { -fallback_normal };
+    Some((n, r - dist))
+}
+
+/// Moves walls with their prescribed velocity (drift stage).
+pub fn move_walls(solver: Res<SolverParams>, mut walls: Query<(&Wall, &mut WallOffset)>) {
+    for (wall, mut offset) in &mut walls {
+        offset.0 += wall.velocity * solver.dt;
+    }
+}
+
+type WallParticleQuery<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static Position,
+        &'static Velocity,
+        &'static AngularVelocity,
+        &'static Radius,
+        &'static Mass,
+        &'static MaterialIndex,
+        &'static Motion,
+        &'static mut Force,
+        &'static mut Torque,
+    ),
+    With<Particle>,
+>;
+
+/// Evaluates every particle's wall candidates and adds the forces.
+pub fn compute_wall_contacts(
+    mut contacts: ResMut<WallContacts>,
+    table: Res<InteractionTable>,
+    solver: Res<SolverParams>,
+    wall_query: Query<(&WallIndex, &Wall, &WallOffset)>,
+    mut particles: WallParticleQuery,
+) {
+    let Some((x, v, w, r, m, mat, motion, mut force, mut torque)) =
+        single_table(particles.contiguous_iter_mut().expect("dense particle table"))
+    else {
+        return;
+    };
+    let mut walls: Vec<(WallIndex, &Wall, DVec3)> = wall_query.iter().map(|(i, w, o)| (*i, w, o.0)).collect();
+    walls.sort_by_key(|w| w.0);
+    let walls: Vec<(&Wall, DVec3)> = walls.into_iter().map(|(_, w, o)| (w, o)).collect();
+    if contacts.is_stale(x, &walls) {
+        contacts.rebuild(x, r, &walls);
+    }
+    let c = &mut *contacts;
+    let (start, keys) = (&c.start, &c.keys);
+    // Split the candidate buffers at fixed particle-chunk boundaries so each task owns its
+    // piece; chunking never depends on the thread count.
+    const CHUNK: usize = 256;
+    let n = x.len();
+    let mut pieces: Vec<(&mut [DVec3], &mut [f64])> = Vec::with_capacity(n.div_ceil(CHUNK));
+    let (mut s_rest, mut n_rest) = (&mut c.shear[..], &mut c.normal[..]);
+    for ch in 0..n.div_ceil(CHUNK) {
+        let len = (start[((ch + 1) * CHUNK).min(n)] - start[ch * CHUNK]) as usize;
+        let (s, sr) = std::mem::take(&mut s_rest).split_at_mut(len);
+        let (nn, nr) = std::mem::take(&mut n_rest).split_at_mut(len);
+        pieces.push((s, nn));
+        s_rest = sr;
+        n_rest = nr;
+    }
+    let ctx = WallStep { table: &table, walls: &walls, keys, dt: solver.dt, clip: solver.clip };
+    (
+        force.bypass_change_detection().par_chunks_mut(CHUNK),
+        torque.bypass_change_detection().par_chunks_mut(CHUNK),
+        pieces.par_iter_mut(),
+    )
+        .into_par_iter()
+        .enumerate()
+        .for_each_init(Vec::<TriangleHit>::new, |hits, (ch, (fs, ts, (shear, normal)))| {
+            let base = start[ch * CHUNK] as usize;
+            for (q, (f, t)) in fs.iter_mut().zip(ts.iter_mut()).enumerate() {
+                let p = ch * CHUNK + q;
+                let (lo, hi) = (start[p] as usize - base, start[p + 1] as usize - base);
+                normal[lo..hi].fill(0.0);
+                if motion[p] != Motion::Fixed && hi > lo {
+                    let body = WallBody { x: x[p].0, v: v[p].0, w: w[p].0, r: r[p].0, m: m[p].0, material: mat[p].0 };
+                    let (df, dtq) = ctx.particle(&body, start[p] as usize, &mut shear[lo..hi], &mut normal[lo..hi], hits);
+                    f.0 += df;
+                    t.0 += dtq;
+                }
+                for (s, fn_) in shear[lo..hi].iter_mut().zip(&normal[lo..hi]) {
+                    if *fn_ == 0.0 {
+                        *s = DVec3::ZERO;
+                    }
+                }
+            }
+        });
+}
+
+/// The particle's state as the wall kernel needs it.
+struct WallBody {
+    x: DVec3,
+    v: DVec3,
+    w: DVec3,
+    r: f64,
+    m: f64,
+    material: u16,
+}
+
+/// What every particle's wall evaluation shares within one step.
+struct WallStep<'a> {
+    table: &'a InteractionTable,
+    walls: &'a [(&'a Wall, DVec3)],
+    keys: &'a [(u16, u32)],
+    dt: f64,
+    clip: crate::contact::NormalForceClip,
+}
+
+impl WallStep<'_> {
+    /// Force and torque on one particle from its candidates `first..first + shear.len()`.
+    fn particle(&self, b: &WallBody, first: usize, shear: &mut [DVec3], normal: &mut [f64], hits: &mut Vec<TriangleHit>) -> (DVec3, DVec3) {
+        let (mut force, mut torque) = (DVec3::ZERO, DVec3::ZERO);
+        let mut apply = |n: DVec3, delta_n: f64, wall: &Wall, shear: &mut DVec3, normal: &mut f64| {
+            let arm = b.r - 0.5 * delta_n;
+            let v_rel = wall.velocity - b.v - (arm * b.w).cross(n);
+            let point = ContactPoint { n, delta_n, r_star: b.r, m_star: b.m, v_rel };
+            let res = hertz_mindlin(self.table.get(b.material, wall.material), &point, self.clip, shear, self.dt);
+            force += res.force_on_i;
+            torque += arm * n.cross(res.force_on_i);
+            *normal = if res.normal == 0.0 { f64::MIN_POSITIVE } else { res.normal };
+        };
+        let mut k = 0;
+        while k < shear.len() {
+            let wi = self.keys[first + k].0;
+            let (wall, offset) = self.walls[wi as usize];
+            match &wall.shape {
+                WallShape::Mesh(mesh) => {
+                    // All candidates of this mesh are contiguous: collect, dedup, apply.
+                    hits.clear();
+                    let mut end = k;
+                    while end < shear.len() && self.keys[first + end].0 == wi {
+                        let tri = self.keys[first + end].1;
+                        let (q, feature) = triangle_hit(mesh, tri, offset, b.x);
+                        if q.distance_squared(b.x) < b.r * b.r {
+                            hits.push(TriangleHit { slot: end, triangle: tri, point: q, feature, counts: false });
+                        }
+                        end += 1;
+                    }
+                    dedup_mesh_hits(mesh, hits);
+                    for h in hits.iter().filter(|h| h.counts) {
+                        let face_n = mesh.face_normal(h.triangle);
+                        if let Some((n, delta)) = toward(h.point, b.x, b.r, face_n) {
+                            apply(n, delta, wall, &mut shear[h.slot], &mut normal[h.slot]);
+                        }
+                    }
+                    k = end;
+                }
+                shape => {
+                    if let Some((n, delta)) = plane_or_rectangle_contact(shape, offset, b.x, b.r) {
+                        apply(n, delta, wall, &mut shear[k], &mut normal[k]);
+                    }
+                    k += 1;
+                }
+            }
+        }
+        (force, torque)
+    }
+}
+
+/// Particle–wall contacts; on only when the scene has walls.
+pub struct WallContactPlugin;
+
+impl Plugin for WallContactPlugin {
+    fn name(&self) -> &'static str {
+        "wall_contact"
+    }
+    fn wanted(&self, scene: &Scene) -> Option<String> {
+        (!scene.walls.is_empty() && scene.particle_count() > 0).then(|| {
+            let moving = scene.walls.iter().filter(|w| w.velocity != DVec3::ZERO).count();
+            format!("{} walls ({} moving)", scene.walls.len(), moving)
+        })
+    }
+    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        for (i, wall) in scene.walls.iter().enumerate() {
+            world.spawn((WallIndex(i as u16), wall.clone(), WallOffset::default()));
+        }
+        world.insert_resource(WallContacts {
+            skin: scene.skin,
+            wall_material: scene.walls.iter().map(|w| w.material).collect(),
+            ..Default::default()
+        });
+        let after_pairs = compute_wall_contacts.in_set(StepSet::Contact).after(crate::contact::gather_pair_forces);
+        schedule.add_systems(after_pairs);
+        if scene.walls.iter().any(|w| w.velocity != DVec3::ZERO) {
+            schedule.add_systems(move_walls.in_set(StepSet::IntegrateFirst));
+        }
+        Ok(())
+    }
+}
