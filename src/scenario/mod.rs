@@ -107,7 +107,7 @@ pub struct InteractionSpec {
     /// Rolling friction coefficient μ_r (0 = off).
     #[serde(default, deserialize_with = "non_negative")]
     pub rolling_friction: f64,
-    /// Coefficient of restitution, 0 < e ≤ 1.
+    /// Coefficient of restitution, 0 ≤ e ≤ 1.
     #[serde(deserialize_with = "unit_interval")]
     pub restitution: f64,
 }
@@ -284,9 +284,9 @@ fn non_negative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
 
 fn unit_interval<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
-    if v > 0.0 && v <= 1.0 {
+    if (0.0..=1.0).contains(&v) {
         Ok(v)
     } else {
-        Err(serde::de::Error::custom(format!("expected a number in (0, 1], found {v}")))
+        Err(serde::de::Error::custom(format!("expected a number in [0, 1], found {v}")))
     }
 }

@@ -105,8 +105,9 @@ impl Scene {
                 }
                 None => 0,
             };
-            if !particle_materials.contains(&material) {
-                particle_materials.push(material);
+            match particle_materials.iter_mut().find(|(m, _)| *m == material) {
+                Some((_, count)) => *count += placed.len(),
+                None => particle_materials.push((material, placed.len())),
             }
             let particles: Vec<ParticleBundle> = placed
                 .iter()
@@ -156,8 +157,12 @@ impl Scene {
             props[a * n + b] = Some(p);
             props[b * n + a] = Some(p);
         }
-        for &a in &particle_materials {
-            for &b in particle_materials.iter().chain(&wall_materials) {
+        let particle_pairs = particle_materials.iter().flat_map(|&(a, na)| {
+            particle_materials.iter().filter(move |&&(b, _)| b != a || na > 1).map(move |&(b, _)| (a, b))
+        });
+        let wall_pairs = particle_materials.iter().flat_map(|&(a, _)| wall_materials.iter().map(move |&b| (a, b)));
+        for (a, b) in particle_pairs.chain(wall_pairs) {
+            {
                 if props[a as usize * n + b as usize].is_none() {
                     let (na, nb) = (&materials.materials[a as usize].name, &materials.materials[b as usize].name);
                     return Err(src

@@ -1,0 +1,156 @@
+//! Chung & Ooi (2011), Granular Matter 13:643–656, benchmark tests 1–4 (PHYSICS.md §4).
+//!
+//! Every impact is resolved with at least ~300 steps per contact (dt = 1 % of the Rayleigh
+//! step), so the integration error of peak force, overlap and duration is below 0.3 %;
+//! the published values are given to 3–4 significant figures. Tolerances: 0.5 % against the
+//! Hertz closed form, 1 % against the paper's numbers (which round the same closed form).
+
+mod common;
+use common::*;
+use flexdem::Simulation;
+
+struct Impact {
+    peak_force: f64,
+    max_overlap: f64,
+    duration: f64,
+    /// Velocities of particle 0 before and after the impact.
+    v_after: glam::DVec3,
+    w_after: glam::DVec3,
+}
+
+/// Runs until the contact ended (or `t_max`), tracking the peak normal force, the largest
+/// overlap with the plane z = 0 (wall test) or between the two spheres, and the duration.
+fn impact(mut sim: Simulation, wall: bool, t_max: f64) -> Impact {
+    let dt = sim.world.resource::<flexdem::solver::SolverParams>().dt;
+    let (mut peak, mut overlap, mut steps_in_contact, mut started) = (0.0f64, 0.0f64, 0u64, false);
+    while sim.clock().time < t_max {
+        sim.step().unwrap();
+        let (f, touching) = if wall { (wall_normal_force(&sim), wall_touching(&sim)) } else { (pair_normal_force(&sim), pair_touching(&sim)) };
+        let p = sim.particles();
+        let d = if wall { p[0].radius - p[0].position.z } else { p[0].radius + p[1].radius - p[0].position.distance(p[1].position) };
+        overlap = overlap.max(d);
+        peak = peak.max(f);
+        if touching > 0 {
+            started = true;
+            steps_in_contact += 1;
+        } else if started {
+            break;
+        }
+    }
+    assert!(started, "the bodies never touched");
+    let p = sim.particles();
+    Impact { peak_force: peak, max_overlap: overlap, duration: steps_in_contact as f64 * dt, v_after: p[0].velocity, w_after: p[0].angular_velocity }
+}
+
+fn two_spheres(e_mod: f64, nu: f64, rho: f64) -> Simulation {
+    sim(&format!(
+        "(name: \"co1\", solver: (dt: RayleighFraction(0.01), duration: 1e-3),
+          materials: [(name: \"m\", density: {rho}, youngs_modulus: {e_mod}, poisson: {nu})],
+          interactions: [(between: (\"m\", \"m\"), friction: 0.35, restitution: 1.0)],
+          generators: [(material: \"m\", layout: List([
+              (position: (-0.0101, 0, 0), radius: 0.01, velocity: (10, 0, 0)),
+              (position: ( 0.0101, 0, 0), radius: 0.01, velocity: (-10, 0, 0))]))])"
+    ))
+}
+
+fn sphere_on_plane(r: f64, v: f64, e_mod: f64, nu: f64, rho: f64, e: f64, clip: &str, angle_deg: f64, mu: f64) -> Simulation {
+    let (s, c) = angle_deg.to_radians().sin_cos();
+    sim(&format!(
+        "(name: \"co\", solver: (dt: RayleighFraction(0.01), duration: 1.0, normal_force: {clip}),
+          materials: [(name: \"m\", density: {rho}, youngs_modulus: {e_mod}, poisson: {nu}),
+                      (name: \"rigid\", density: 1, youngs_modulus: 1e30, poisson: 0.3)],
+          interactions: [(between: (\"m\", \"rigid\"), friction: {mu}, restitution: {e})],
+          generators: [(material: \"m\", layout: List([(position: (0, 0, {z}), radius: {r}, velocity: ({vx}, 0, {vz}))]))],
+          walls: [(material: \"rigid\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))])",
+        z = r * 1.0001,
+        vx = v * s,
+        vz = -v * c,
+    ))
+}
+
+#[test]
+fn test1_head_on_impact_of_two_spheres() {
+    // (E, ν, ρ, paper F_max N, t_c s, δ_max m)
+    for (name, e_mod, nu, rho, f_paper, t_paper, d_paper) in [
+        ("glass", 4.8e10, 0.20, 2800.0, 10.70e3, 40.3e-6, 274.1e-6),
+        ("limestone", 2.0e10, 0.25, 2500.0, 7.11e3, 54.2e-6, 368.3e-6),
+    ] {
+        let r = impact(two_spheres(e_mod, nu, rho), false, 1e-3);
+        let m = rho * 4.0 / 3.0 * std::f64::consts::PI * 1e-6;
+        let e_star = e_mod / (2.0 * (1.0 - nu * nu));
+        let (d, f, t) = hertz_impact(e_star, 0.005, m / 2.0, 20.0);
+        println!("{name}: F {:.4e} (Hertz {f:.4e}, paper {f_paper:.4e}); t_c {:.4e} ({t:.4e}, {t_paper:.4e}); δ {:.4e} ({d:.4e}, {d_paper:.4e})", r.peak_force, r.duration, r.max_overlap);
+        assert!(rel(r.peak_force, f) < 5e-3 && rel(r.peak_force, f_paper) < 1e-2, "{name} peak force");
+        assert!(rel(r.duration, t) < 5e-3 && rel(r.duration, t_paper) < 1e-2, "{name} duration");
+        assert!(rel(r.max_overlap, d) < 5e-3 && rel(r.max_overlap, d_paper) < 1e-2, "{name} overlap");
+        assert!(rel(r.v_after.x.abs(), 10.0) < 1e-3, "{name}: e = 1 rebounds at the impact speed");
+    }
+}
+
+#[test]
+fn test2_sphere_on_a_rigid_plane() {
+    for (name, e_mod, nu, rho, f_paper, t_paper, d_paper) in [
+        ("Al alloy", 7.0e10, 0.30, 2699.0, 11.37e3, 731.6e-6, 49.7e-6),
+        ("Mg alloy", 4.0e10, 0.35, 1800.0, 7.23e3, 767.0e-6, 52.1e-6),
+    ] {
+        let r = impact(sphere_on_plane(0.1, 0.2, e_mod, nu, rho, 1.0, "Unclipped", 0.0, 0.0), true, 0.1);
+        let m = rho * 4.0 / 3.0 * std::f64::consts::PI * 1e-3;
+        let (d, f, t) = hertz_impact(e_mod / (1.0 - nu * nu), 0.1, m, 0.2);
+        println!("{name}: F {:.4e} (Hertz {f:.4e}, paper {f_paper:.4e}); t_c {:.4e} ({t:.4e}, {t_paper:.4e}); δ {:.4e} ({d:.4e}, {d_paper:.4e})", r.peak_force, r.duration, r.max_overlap);
+        assert!(rel(r.peak_force, f) < 5e-3 && rel(r.peak_force, f_paper) < 1e-2, "{name} peak force");
+        assert!(rel(r.duration, t) < 5e-3 && rel(r.duration, t_paper) < 1e-2, "{name} duration");
+        assert!(rel(r.max_overlap, d) < 5e-3 && rel(r.max_overlap, d_paper) < 1e-2, "{name} overlap");
+    }
+}
+
+/// Rebound restitution of a normal impact at 3.9 m/s.
+fn restitution(e_mod: f64, nu: f64, rho: f64, e: f64, clip: &str) -> f64 {
+    let r = impact(sphere_on_plane(0.0025, 3.9, e_mod, nu, rho, e, clip, 0.0, 0.0), true, 0.01);
+    r.v_after.z / 3.9
+}
+
+#[test]
+fn test3_restitution_unclipped_equals_input() {
+    // EDEM form (normal force not clipped): e_out = e_in exactly, up to the time step.
+    for (name, e_mod, nu, rho) in [("Al oxide", 3.8e11, 0.23, 4000.0), ("cast iron", 1.0e11, 0.25, 7000.0)] {
+        for e_in in [0.0, 0.2, 0.4, 0.6, 0.8, 1.0] {
+            let e_out = restitution(e_mod, nu, rho, e_in, "Unclipped");
+            println!("{name}: e_in {e_in} → e_out {e_out:.4}");
+            assert!((e_out - e_in).abs() < 5e-3, "{name} e_in {e_in}: e_out {e_out}");
+        }
+    }
+}
+
+#[test]
+fn test3_restitution_clipped_matches_the_integrated_law() {
+    // With the total normal force clipped at zero, the rebound is livelier (PHYSICS.md §1).
+    for (e_in, expected) in [(0.1, 0.2527), (0.3, 0.3971), (0.5, 0.5503), (0.7, 0.7182), (0.9, 0.9020)] {
+        let e_out = restitution(3.8e11, 0.23, 4000.0, e_in, "Clipped");
+        println!("clipped: e_in {e_in} → e_out {e_out:.4} (expected {expected})");
+        assert!((e_out - expected).abs() < 3e-3, "e_in {e_in}: e_out {e_out}, expected {expected}");
+    }
+}
+
+#[test]
+fn test4_oblique_impact_tangential_restitution() {
+    let (mu, e, v, r) = (0.092, 0.98, 3.9, 0.0025);
+    let paper = [(5.0, 0.948), (10.0, 0.687), (20.0, 0.616), (30.0, 0.684), (40.0, 0.781), (50.0, 0.845), (60.0, 0.893), (70.0, 0.932), (80.0, 0.966)];
+    let (mut err, mut sum) = (0.0, 0.0);
+    for (theta, e_t_paper) in paper {
+        let res = impact(sphere_on_plane(r, v, 3.8e11, 0.23, 4000.0, e, "Unclipped", theta, mu), true, 0.01);
+        let (v_t, v_n) = (v * theta.to_radians().sin(), v * theta.to_radians().cos());
+        let e_t = res.v_after.x / v_t;
+        err += (e_t - e_t_paper).abs();
+        sum += e_t_paper;
+        println!("θ {theta:>4}°: e_t {e_t:.4} (paper {e_t_paper}), ω' {:.2} rad/s", res.w_after.y);
+        if theta > 32.5 {
+            // Gross sliding: closed forms (PHYSICS.md §4). ω' is about +y for motion along +x.
+            let e_t_slide = 1.0 - mu * (1.0 + e) / theta.to_radians().tan();
+            let w_slide = 2.5 * mu * (1.0 + e) * v_n / r;
+            assert!((e_t - e_t_slide).abs() < 5e-3, "θ {theta}: e_t {e_t} vs sliding {e_t_slide}");
+            assert!(rel(res.w_after.y, w_slide) < 1e-2, "θ {theta}: ω' {} vs {w_slide}", res.w_after.y);
+        }
+    }
+    println!("Σ|DEM − paper| / Σ|paper| = {:.3}", err / sum);
+    assert!(err / sum < 0.10, "metric {}", err / sum);
+}

@@ -1,0 +1,50 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use flexdem::contact::PairContacts;
+use flexdem::wall::WallContacts;
+use flexdem::{Scene, Simulation};
+use std::path::Path;
+
+/// Resolves scenario text; panics with the located error if it is invalid.
+pub fn scene(ron: &str) -> Scene {
+    Scene::from_str("test.ron", ron, Path::new(".")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Builds a simulation from scenario text.
+pub fn sim(ron: &str) -> Simulation {
+    Simulation::new(&scene(ron)).expect("simulation builds")
+}
+
+/// Largest particle–particle normal force of the current step, N.
+pub fn pair_normal_force(sim: &Simulation) -> f64 {
+    sim.world.get_resource::<PairContacts>().map_or(0.0, |c| c.normal.iter().copied().fold(0.0, f64::max))
+}
+
+/// Number of touching particle pairs.
+pub fn pair_touching(sim: &Simulation) -> usize {
+    sim.world.get_resource::<PairContacts>().map_or(0, |c| c.touching())
+}
+
+/// Largest particle–wall normal force of the current step, N.
+pub fn wall_normal_force(sim: &Simulation) -> f64 {
+    sim.world.get_resource::<WallContacts>().map_or(0.0, |c| c.normal.iter().copied().fold(0.0, f64::max))
+}
+
+/// Number of touching particle–wall contacts.
+pub fn wall_touching(sim: &Simulation) -> usize {
+    sim.world.get_resource::<WallContacts>().map_or(0, |c| c.touching())
+}
+
+/// Relative difference |a − b| / |b|.
+pub fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+/// Hertz closed form (PHYSICS.md §4): (δ_max, F_max, t_c) for an impact at relative speed v.
+pub fn hertz_impact(e_star: f64, r_star: f64, m_star: f64, v: f64) -> (f64, f64, f64) {
+    let delta = (15.0 * m_star * v * v / (16.0 * e_star * r_star.sqrt())).powf(0.4);
+    let force = 4.0 / 3.0 * e_star * r_star.sqrt() * delta.powf(1.5);
+    let t_c = 2.868 * (m_star * m_star / (r_star * e_star * e_star * v)).powf(0.2);
+    (delta, force, t_c)
+}
