@@ -22,7 +22,7 @@ impl fmt::Display for RunError {
             RunError::NonFinite(r) => write!(
                 f,
                 "the state of particle {} became non-finite at step {} (t = {:.6e} s): position {:?}, velocity {:?}. \
-                 The run is unstable: lower the time step (see `flexdem check`)",
+                 The run is unstable: a time step above the stability limit (see `flexdem check`) or particles starting on top of each other",
                 r.particle, r.step, r.time, r.position.to_array(), r.velocity.to_array()
             ),
         }
@@ -77,6 +77,10 @@ impl Simulation {
             }
         }
         schedule.initialize(&mut world).map_err(|e| format!("the step schedule is inconsistent: {e}"))?;
+        // Particles due at t = 0 exist from the start (the Spawn stage's own function).
+        if world.contains_resource::<crate::spawn::PendingSpawns>() {
+            crate::spawn::spawn_due(&mut world);
+        }
         Ok(Self { world, schedule, enabled, total_steps: scene.step_count() })
     }
 

@@ -1,0 +1,74 @@
+//! Malformed scenarios give a located message (file:line:col), a hint where one helps, a
+//! non-zero exit code and never a panic.
+
+use std::process::Command;
+
+fn flexdem(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_flexdem")).args(args).output().expect("runs the binary");
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(!stderr.contains("panicked"), "{args:?} panicked:\n{stderr}");
+    (out.status.code().unwrap_or(-1), stderr)
+}
+
+fn rejects(file: &str, location: &str, message: &str) {
+    let path = format!("tests/bad_scenarios/{file}");
+    let (code, stderr) = flexdem(&["check", &path]);
+    assert_eq!(code, 2, "{file}: exit code\n{stderr}");
+    assert!(stderr.starts_with(&format!("{path}:{location}: error: ")), "{file}: location {location}\n{stderr}");
+    assert!(stderr.contains(message), "{file}: expected {message:?}\n{stderr}");
+}
+
+#[test]
+fn syntax_error() {
+    rejects("syntax_error.ron", "3:62", "Expected comma");
+}
+
+#[test]
+fn unknown_field() {
+    rejects("unknown_field.ron", "2:32", "Unexpected field named `densty` in `MaterialSpec`, expected one of `name`, `density`");
+}
+
+#[test]
+fn negative_radius() {
+    rejects("negative_radius.ron", "4:61", "expected a positive number, found -0.1");
+}
+
+#[test]
+fn missing_material() {
+    rejects("missing_material.ron", "4:29", "uses the material \"granite\", which is not defined");
+}
+
+#[test]
+fn dt_above_the_rayleigh_limit() {
+    rejects("dt_above_limit.ron", "1:24", "is above the Rayleigh limit 5.4632e-4 s");
+}
+
+#[test]
+fn vector_written_as_a_list() {
+    rejects("vector_as_list.ron", "4:73", "Expected opening `(` for struct `DVec3`");
+}
+
+#[test]
+fn missing_interaction() {
+    rejects("missing_interaction.ron", "3:5", "no interaction is given between \"rock\" and \"rock\"");
+}
+
+#[test]
+fn material_without_modulus() {
+    rejects("no_modulus.ron", "2:24", "needs exactly one of youngs_modulus and shear_modulus");
+}
+
+#[test]
+fn missing_file() {
+    let (code, stderr) = flexdem(&["check", "tests/bad_scenarios/does_not_exist.ron"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("does_not_exist.ron: error: cannot read the scenario"), "{stderr}");
+}
+
+#[test]
+fn non_finite_state_stops_the_run_with_particle_step_and_time() {
+    let dir = std::env::temp_dir().join("flexdem-blowup-test");
+    let (code, stderr) = flexdem(&["run", "tests/blowup_coincident.ron", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 3, "{stderr}");
+    assert!(stderr.contains("error: the state of particle 0 became non-finite at step 1 (t = 1.000000e-6 s)"), "{stderr}");
+}
