@@ -9,39 +9,6 @@ mod common;
 use common::*;
 use flexdem::Simulation;
 
-struct Impact {
-    peak_force: f64,
-    max_overlap: f64,
-    duration: f64,
-    /// Velocities of particle 0 before and after the impact.
-    v_after: glam::DVec3,
-    w_after: glam::DVec3,
-}
-
-/// Runs until the contact ended (or `t_max`), tracking the peak normal force, the largest
-/// overlap with the plane z = 0 (wall test) or between the two spheres, and the duration.
-fn impact(mut sim: Simulation, wall: bool, t_max: f64) -> Impact {
-    let dt = sim.world.resource::<flexdem::solver::SolverParams>().dt;
-    let (mut peak, mut overlap, mut steps_in_contact, mut started) = (0.0f64, 0.0f64, 0u64, false);
-    while sim.clock().time < t_max {
-        sim.step().unwrap();
-        let (f, touching) = if wall { (wall_normal_force(&sim), wall_touching(&sim)) } else { (pair_normal_force(&sim), pair_touching(&sim)) };
-        let p = sim.particles();
-        let d = if wall { p[0].radius - p[0].position.z } else { p[0].radius + p[1].radius - p[0].position.distance(p[1].position) };
-        overlap = overlap.max(d);
-        peak = peak.max(f);
-        if touching > 0 {
-            started = true;
-            steps_in_contact += 1;
-        } else if started {
-            break;
-        }
-    }
-    assert!(started, "the bodies never touched");
-    let p = sim.particles();
-    Impact { peak_force: peak, max_overlap: overlap, duration: steps_in_contact as f64 * dt, v_after: p[0].velocity, w_after: p[0].angular_velocity }
-}
-
 fn two_spheres(e_mod: f64, nu: f64, rho: f64) -> Simulation {
     sim(&format!(
         "(name: \"co1\", solver: (dt: RayleighFraction(0.01), duration: 1e-3),

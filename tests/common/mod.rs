@@ -48,3 +48,42 @@ pub fn hertz_impact(e_star: f64, r_star: f64, m_star: f64, v: f64) -> (f64, f64,
     let t_c = 2.868 * (m_star * m_star / (r_star * e_star * e_star * v)).powf(0.2);
     (delta, force, t_c)
 }
+
+/// What one impact did.
+pub struct Impact {
+    /// Largest normal force, N.
+    pub peak_force: f64,
+    /// Largest overlap, m.
+    pub max_overlap: f64,
+    /// Contact duration, s.
+    pub duration: f64,
+    /// Velocities of particle 0 before and after the impact.
+    pub v_after: glam::DVec3,
+    /// Angular velocity of particle 0 after.
+    pub w_after: glam::DVec3,
+}
+
+/// Runs until the contact ended (or `t_max`), tracking the peak normal force, the largest
+/// overlap with the plane z = 0 (wall test) or between the two spheres, and the duration.
+pub fn impact(mut sim: Simulation, wall: bool, t_max: f64) -> Impact {
+    let dt = sim.world.resource::<flexdem::solver::SolverParams>().dt;
+    let (mut peak, mut overlap, mut steps_in_contact, mut started) = (0.0f64, 0.0f64, 0u64, false);
+    while sim.clock().time < t_max {
+        sim.step().unwrap();
+        let (f, touching) = if wall { (wall_normal_force(&sim), wall_touching(&sim)) } else { (pair_normal_force(&sim), pair_touching(&sim)) };
+        let p = sim.particles();
+        let d = if wall { p[0].radius - p[0].position.z } else { p[0].radius + p[1].radius - p[0].position.distance(p[1].position) };
+        overlap = overlap.max(d);
+        peak = peak.max(f);
+        if touching > 0 {
+            started = true;
+            steps_in_contact += 1;
+        } else if started {
+            break;
+        }
+    }
+    assert!(started, "the bodies never touched");
+    let p = sim.particles();
+    Impact { peak_force: peak, max_overlap: overlap, duration: steps_in_contact as f64 * dt, v_after: p[0].velocity, w_after: p[0].angular_velocity }
+}
+
