@@ -19,3 +19,7 @@ pub fn single_table<T>(mut tables: impl Iterator<Item = T>) -> Option<T> {
     );
     Some(first)
 }
+
+/// Rows per parallel task. Fixed, so how work is split never depends on the thread count,
+/// and large enough that rayon's per-task cost vanishes next to the loop inside.
+pub const CHUNK: usize = 1024;

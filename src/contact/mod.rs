@@ -12,7 +12,7 @@ pub use hertz_mindlin::{hertz_mindlin, ContactForce, ContactPoint, NormalForceCl
 use crate::broad_phase::{NeighborList, NEW_PAIR};
 use crate::components::*;
 use crate::material::InteractionTable;
-use crate::particles::single_table;
+use crate::particles::{single_table, CHUNK};
 use crate::plugin::Plugin;
 use crate::scenario::Scene;
 use crate::schedule::StepSet;
@@ -21,18 +21,25 @@ use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;
 
+/// What one touching pair exerts, stored together so the gather reads one record.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairOutput {
+    /// Force on the first particle, N (the second receives the opposite).
+    pub force: DVec3,
+    /// Torque on the first particle, N·m.
+    pub torque_first: DVec3,
+    /// Torque on the second particle, N·m.
+    pub torque_second: DVec3,
+}
+
 /// Per-pair state, aligned with [`NeighborList::pairs`].
 #[derive(Resource, Debug, Default)]
 pub struct PairContacts {
     generation: u64,
     /// Accumulated tangential displacement δ_t of the second particle relative to the first, m.
     pub shear: Vec<DVec3>,
-    /// Force on the first particle, N (valid where `normal != 0`).
-    pub force: Vec<DVec3>,
-    /// Torque on the first particle, N·m.
-    pub torque_first: Vec<DVec3>,
-    /// Torque on the second particle, N·m.
-    pub torque_second: Vec<DVec3>,
+    /// Force and torques of each pair (valid where `normal != 0`).
+    pub output: Vec<PairOutput>,
     /// Normal force, compression positive, N; exactly 0 when the pair does not touch.
     pub normal: Vec<f64>,
 }
@@ -49,9 +56,7 @@ impl PairContacts {
         }
         self.shear = list.carried_from.iter().map(|&k| if k == NEW_PAIR { DVec3::ZERO } else { self.shear[k as usize] }).collect();
         let n = list.pairs.len();
-        self.force.resize(n, DVec3::ZERO);
-        self.torque_first.resize(n, DVec3::ZERO);
-        self.torque_second.resize(n, DVec3::ZERO);
+        self.output.resize(n, PairOutput::default());
         self.normal.resize(n, 0.0);
         self.generation = list.generation;
     }
@@ -79,39 +84,37 @@ pub fn compute_pair_contacts(
     contacts.follow(&list);
     let (dt, clip) = (solver.dt, solver.clip);
     (
-        list.pairs.par_iter(),
-        contacts.shear.par_iter_mut(),
-        contacts.force.par_iter_mut(),
-        contacts.torque_first.par_iter_mut(),
-        contacts.torque_second.par_iter_mut(),
-        contacts.normal.par_iter_mut(),
+        list.pairs.par_chunks(CHUNK),
+        contacts.shear.par_chunks_mut(CHUNK),
+        contacts.output.par_chunks_mut(CHUNK),
+        contacts.normal.par_chunks_mut(CHUNK),
     )
         .into_par_iter()
-        .with_min_len(256)
-        .for_each(|(&[i, j], shear, force, torque_i, torque_j, normal)| {
-            let (i, j) = (i as usize, j as usize);
-            let d = x[j].0 - x[i].0;
-            let (ri, rj) = (r[i].0, r[j].0);
-            let dist2 = d.length_squared();
-            let both_fixed = motion[i] == Motion::Fixed && motion[j] == Motion::Fixed;
-            if dist2 >= (ri + rj) * (ri + rj) || both_fixed {
-                *normal = 0.0;
-                *shear = DVec3::ZERO;
-                return;
+        .for_each(|(pairs, shears, outputs, normals)| {
+            for (((&[i, j], shear), out), normal) in pairs.iter().zip(shears).zip(outputs).zip(normals) {
+                let (i, j) = (i as usize, j as usize);
+                let d = x[j].0 - x[i].0;
+                let (ri, rj) = (r[i].0, r[j].0);
+                let dist2 = d.length_squared();
+                if dist2 >= (ri + rj) * (ri + rj) || (motion[i] == Motion::Fixed && motion[j] == Motion::Fixed) {
+                    if *normal != 0.0 {
+                        *normal = 0.0;
+                        *shear = DVec3::ZERO;
+                    }
+                    continue;
+                }
+                let dist = dist2.sqrt();
+                let n = d / dist;
+                let delta_n = ri + rj - dist;
+                let inv_m = |k: usize| if motion[k] == Motion::Fixed { 0.0 } else { 1.0 / m[k].0 };
+                let (arm_i, arm_j) = (ri - 0.5 * delta_n, rj - 0.5 * delta_n);
+                let v_rel = v[j].0 - v[i].0 - (arm_j * w[j].0 + arm_i * w[i].0).cross(n);
+                let point = ContactPoint { n, delta_n, r_star: ri * rj / (ri + rj), m_star: 1.0 / (inv_m(i) + inv_m(j)), v_rel };
+                let f = hertz_mindlin(table.get(mat[i].0, mat[j].0), &point, clip, shear, dt);
+                let n_cross_f = n.cross(f.force_on_i);
+                *out = PairOutput { force: f.force_on_i, torque_first: arm_i * n_cross_f, torque_second: arm_j * n_cross_f };
+                *normal = if f.normal == 0.0 { f64::MIN_POSITIVE } else { f.normal };
             }
-            let dist = dist2.sqrt();
-            let n = d / dist;
-            let delta_n = ri + rj - dist;
-            let inv_m = |k: usize| if motion[k] == Motion::Fixed { 0.0 } else { 1.0 / m[k].0 };
-            let (arm_i, arm_j) = (ri - 0.5 * delta_n, rj - 0.5 * delta_n);
-            let v_rel = v[j].0 - v[i].0 - (arm_j * w[j].0 + arm_i * w[i].0).cross(n);
-            let point = ContactPoint { n, delta_n, r_star: ri * rj / (ri + rj), m_star: 1.0 / (inv_m(i) + inv_m(j)), v_rel };
-            let f = hertz_mindlin(table.get(mat[i].0, mat[j].0), &point, clip, shear, dt);
-            let n_cross_f = n.cross(f.force_on_i);
-            *force = f.force_on_i;
-            *torque_i = arm_i * n_cross_f;
-            *torque_j = arm_j * n_cross_f;
-            *normal = if f.normal == 0.0 { f64::MIN_POSITIVE } else { f.normal };
         });
 }
 
@@ -124,27 +127,31 @@ pub fn gather_pair_forces(
     let Some((mut force, mut torque)) = single_table(particles.contiguous_iter_mut().expect("dense particle table")) else {
         return;
     };
-    (force.bypass_change_detection().par_iter_mut(), torque.bypass_change_detection().par_iter_mut())
+    (force.bypass_change_detection().par_chunks_mut(CHUNK), torque.bypass_change_detection().par_chunks_mut(CHUNK))
         .into_par_iter()
         .enumerate()
-        .with_min_len(512)
-        .for_each(|(p, (f, t))| {
-            let (mut fp, mut tp) = (DVec3::ZERO, DVec3::ZERO);
-            for k in list.first_start[p] as usize..list.first_start[p + 1] as usize {
-                if contacts.normal[k] != 0.0 {
-                    fp += contacts.force[k];
-                    tp += contacts.torque_first[k];
+        .for_each(|(c, (fs, ts))| {
+            for (k, (f, t)) in fs.iter_mut().zip(ts).enumerate() {
+                let p = c * CHUNK + k;
+                let (mut fp, mut tp) = (DVec3::ZERO, DVec3::ZERO);
+                for k in list.first_start[p] as usize..list.first_start[p + 1] as usize {
+                    if contacts.normal[k] != 0.0 {
+                        let o = &contacts.output[k];
+                        fp += o.force;
+                        tp += o.torque_first;
+                    }
                 }
-            }
-            for &k in &list.second[list.second_start[p] as usize..list.second_start[p + 1] as usize] {
-                let k = k as usize;
-                if contacts.normal[k] != 0.0 {
-                    fp -= contacts.force[k];
-                    tp += contacts.torque_second[k];
+                for &k in &list.second[list.second_start[p] as usize..list.second_start[p + 1] as usize] {
+                    let k = k as usize;
+                    if contacts.normal[k] != 0.0 {
+                        let o = &contacts.output[k];
+                        fp -= o.force;
+                        tp += o.torque_second;
+                    }
                 }
+                f.0 += fp;
+                t.0 += tp;
             }
-            f.0 += fp;
-            t.0 += tp;
         });
 }
 

@@ -6,7 +6,7 @@
 //! not integrated.
 
 use crate::components::*;
-use crate::particles::single_table;
+use crate::particles::{single_table, CHUNK};
 use crate::plugin::Plugin;
 use crate::scenario::Scene;
 use crate::schedule::StepSet;
@@ -18,7 +18,7 @@ use rayon::prelude::*;
 /// One half-kick: v + (F/m + g) h, ω + (T/I) h.
 #[inline]
 pub fn half_kick(v: DVec3, w: DVec3, f: DVec3, t: DVec3, m: f64, i: f64, g: DVec3, h: f64) -> (DVec3, DVec3) {
-    (v + (f / m + g) * h, w + t / i * h)
+    (v + (f * (1.0 / m) + g) * h, w + t * (h / i))
 }
 
 type KickQuery<'w, 's> = Query<
@@ -46,24 +46,25 @@ pub fn kick_and_drift(solver: Res<SolverParams>, mut particles: KickQuery) {
     };
     let (dt, g) = (solver.dt, solver.gravity);
     (
-        x.bypass_change_detection().par_iter_mut(),
-        v.bypass_change_detection().par_iter_mut(),
-        w.bypass_change_detection().par_iter_mut(),
-        f.bypass_change_detection().par_iter_mut(),
-        t.bypass_change_detection().par_iter_mut(),
-        m.par_iter(),
-        inertia.par_iter(),
-        motion.par_iter(),
+        x.bypass_change_detection().par_chunks_mut(CHUNK),
+        v.bypass_change_detection().par_chunks_mut(CHUNK),
+        w.bypass_change_detection().par_chunks_mut(CHUNK),
+        f.bypass_change_detection().par_chunks_mut(CHUNK),
+        t.bypass_change_detection().par_chunks_mut(CHUNK),
     )
         .into_par_iter()
-        .with_min_len(1024)
-        .for_each(|(x, v, w, f, t, m, i, motion)| {
-            if *motion == Motion::Free {
-                (v.0, w.0) = half_kick(v.0, w.0, f.0, t.0, m.0, i.0, g, 0.5 * dt);
-                x.0 += v.0 * dt;
+        .enumerate()
+        .for_each(|(c, (xs, vs, ws, fs, ts))| {
+            let rows = c * CHUNK..c * CHUNK + xs.len();
+            let (m, inertia, motion) = (&m[rows.clone()], &inertia[rows.clone()], &motion[rows]);
+            for (k, (((x, v), w), (f, t))) in xs.iter_mut().zip(vs).zip(ws).zip(fs.iter_mut().zip(ts)).enumerate() {
+                if motion[k] == Motion::Free {
+                    (v.0, w.0) = half_kick(v.0, w.0, f.0, t.0, m[k].0, inertia[k].0, g, 0.5 * dt);
+                    x.0 += v.0 * dt;
+                }
+                f.0 = DVec3::ZERO;
+                t.0 = DVec3::ZERO;
             }
-            f.0 = DVec3::ZERO;
-            t.0 = DVec3::ZERO;
         });
 }
 
@@ -92,25 +93,22 @@ pub fn final_kick(solver: Res<SolverParams>, clock: Res<Clock>, mut blowup: ResM
         return;
     };
     let (dt, g) = (solver.dt, solver.gravity);
-    let bad = (
-        v.bypass_change_detection().par_iter_mut(),
-        w.bypass_change_detection().par_iter_mut(),
-        f.par_iter(),
-        t.par_iter(),
-        m.par_iter(),
-        inertia.par_iter(),
-        motion.par_iter(),
-        x.par_iter(),
-    )
+    let bad = (v.bypass_change_detection().par_chunks_mut(CHUNK), w.bypass_change_detection().par_chunks_mut(CHUNK))
         .into_par_iter()
         .enumerate()
-        .with_min_len(1024)
-        .filter_map(|(k, (v, w, f, t, m, i, motion, x))| {
-            if *motion == Motion::Free {
-                (v.0, w.0) = half_kick(v.0, w.0, f.0, t.0, m.0, i.0, g, 0.5 * dt);
+        .filter_map(|(c, (vs, ws))| {
+            let base = c * CHUNK;
+            let mut first_bad = None;
+            for (k, (v, w)) in vs.iter_mut().zip(ws).enumerate() {
+                let p = base + k;
+                if motion[p] == Motion::Free {
+                    (v.0, w.0) = half_kick(v.0, w.0, f[p].0, t[p].0, m[p].0, inertia[p].0, g, 0.5 * dt);
+                }
+                if first_bad.is_none() && !(x[p].0.is_finite() && v.0.is_finite() && w.0.is_finite()) {
+                    first_bad = Some(p);
+                }
             }
-            let finite = x.0.is_finite() && v.0.is_finite() && w.0.is_finite();
-            (!finite).then_some(k)
+            first_bad
         })
         .min();
     if let Some(k) = bad {
