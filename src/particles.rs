@@ -23,3 +23,17 @@ pub fn single_table<T>(mut tables: impl Iterator<Item = T>) -> Option<T> {
 /// Rows per parallel task. Fixed, so how work is split never depends on the thread count,
 /// and large enough that rayon's per-task cost vanishes next to the loop inside.
 pub const CHUNK: usize = 1024;
+
+/// Splits per-particle grouped data (CSR: particle p owns `data[start[p]..start[p + 1]]`)
+/// into one mutable piece per [`CHUNK`] of particles, so parallel tasks own disjoint parts.
+pub fn split_by_chunks<'a, T>(mut data: &'a mut [T], start: &[u32]) -> Vec<&'a mut [T]> {
+    let n = start.len().saturating_sub(1);
+    let mut pieces = Vec::with_capacity(n.div_ceil(CHUNK));
+    for c in 0..n.div_ceil(CHUNK) {
+        let len = (start[((c + 1) * CHUNK).min(n)] - start[c * CHUNK]) as usize;
+        let (piece, rest) = std::mem::take(&mut data).split_at_mut(len);
+        pieces.push(piece);
+        data = rest;
+    }
+    pieces
+}

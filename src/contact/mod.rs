@@ -1,9 +1,10 @@
 //! Particle–particle contacts and rolling friction. Plugins: [`ParticleContactPlugin`],
 //! [`RollingFrictionPlugin`]. The law itself is in [`hertz_mindlin`].
 //!
-//! Forces are deterministic for any thread count: each pair of the neighbour list is
-//! evaluated once into per-pair buffers (in parallel, no shared writes), then each particle
-//! sums the buffers of its pairs in list order.
+//! Forces are deterministic for any thread count: pairs are grouped by their first
+//! particle, so one pass over particles evaluates each pair once, adds its share to the
+//! first particle at once and stores the second particle's share; a second pass adds those
+//! shares, for each particle in list order. No two tasks write the same memory.
 
 pub mod hertz_mindlin;
 
@@ -12,7 +13,7 @@ pub use hertz_mindlin::{hertz_mindlin, ContactForce, ContactPoint, NormalForceCl
 use crate::broad_phase::{NeighborList, NEW_PAIR};
 use crate::components::*;
 use crate::material::InteractionTable;
-use crate::particles::{single_table, CHUNK};
+use crate::particles::{single_table, split_by_chunks, CHUNK};
 use crate::plugin::Plugin;
 use crate::scenario::Scene;
 use crate::schedule::StepSet;
@@ -21,13 +22,11 @@ use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;
 
-/// What one touching pair exerts, stored together so the gather reads one record.
+/// What one touching pair exerts on its second particle, kept for the second pass.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PairOutput {
     /// Force on the first particle, N (the second receives the opposite).
     pub force: DVec3,
-    /// Torque on the first particle, N·m.
-    pub torque_first: DVec3,
     /// Torque on the second particle, N·m.
     pub torque_second: DVec3,
 }
@@ -65,60 +64,88 @@ impl PairContacts {
 type ContactQuery<'w, 's> = Query<
     'w,
     's,
-    (&'static Position, &'static Velocity, &'static AngularVelocity, &'static Radius, &'static Mass, &'static MaterialIndex, &'static Motion),
+    (
+        &'static Position,
+        &'static Velocity,
+        &'static AngularVelocity,
+        &'static Radius,
+        &'static Mass,
+        &'static MaterialIndex,
+        &'static Motion,
+        &'static mut Force,
+        &'static mut Torque,
+    ),
     With<Particle>,
 >;
 
-/// Evaluates Hertz-Mindlin on every pair of the neighbour list.
+/// Evaluates Hertz-Mindlin on every pair of the neighbour list; adds the first particle's
+/// share of force and torque and stores the second's.
 pub fn compute_pair_contacts(
     list: Res<NeighborList>,
     mut contacts: ResMut<PairContacts>,
     table: Res<InteractionTable>,
     solver: Res<SolverParams>,
-    particles: ContactQuery,
+    mut particles: ContactQuery,
 ) {
-    let Some((x, v, w, r, m, mat, motion)) = single_table(particles.contiguous_iter().expect("dense particle table")) else {
+    let Some((x, v, w, r, m, mat, motion, mut force, mut torque)) =
+        single_table(particles.contiguous_iter_mut().expect("dense particle table"))
+    else {
         return;
     };
     let contacts = &mut *contacts;
     contacts.follow(&list);
     let (dt, clip) = (solver.dt, solver.clip);
+    let starts = &list.first_start;
     (
-        list.pairs.par_chunks(CHUNK),
-        contacts.shear.par_chunks_mut(CHUNK),
-        contacts.output.par_chunks_mut(CHUNK),
-        contacts.normal.par_chunks_mut(CHUNK),
+        force.bypass_change_detection().par_chunks_mut(CHUNK),
+        torque.bypass_change_detection().par_chunks_mut(CHUNK),
+        split_by_chunks(&mut contacts.shear, starts),
+        split_by_chunks(&mut contacts.output, starts),
+        split_by_chunks(&mut contacts.normal, starts),
     )
         .into_par_iter()
-        .for_each(|(pairs, shears, outputs, normals)| {
-            for (((&[i, j], shear), out), normal) in pairs.iter().zip(shears).zip(outputs).zip(normals) {
-                let (i, j) = (i as usize, j as usize);
-                let d = x[j].0 - x[i].0;
-                let (ri, rj) = (r[i].0, r[j].0);
-                let dist2 = d.length_squared();
-                if dist2 >= (ri + rj) * (ri + rj) || (motion[i] == Motion::Fixed && motion[j] == Motion::Fixed) {
-                    if *normal != 0.0 {
-                        *normal = 0.0;
-                        *shear = DVec3::ZERO;
+        .enumerate()
+        .for_each(|(c, (fs, ts, shears, outputs, normals))| {
+            let base = starts[c * CHUNK] as usize;
+            for (q, (f, t)) in fs.iter_mut().zip(ts.iter_mut()).enumerate() {
+                let i = c * CHUNK + q;
+                let (xi, vi, wi, ri) = (x[i].0, v[i].0, w[i].0, r[i].0);
+                let inv_mi = if motion[i] == Motion::Fixed { 0.0 } else { 1.0 / m[i].0 };
+                let (mut fi, mut ti) = (DVec3::ZERO, DVec3::ZERO);
+                for k in starts[i] as usize..starts[i + 1] as usize {
+                    let (j, slot) = (list.pairs[k][1] as usize, k - base);
+                    let normal = &mut normals[slot];
+                    let d = x[j].0 - xi;
+                    let rj = r[j].0;
+                    let dist2 = d.length_squared();
+                    let inv_mj = if motion[j] == Motion::Fixed { 0.0 } else { 1.0 / m[j].0 };
+                    if dist2 >= (ri + rj) * (ri + rj) || inv_mi + inv_mj == 0.0 {
+                        if *normal != 0.0 {
+                            *normal = 0.0;
+                            shears[slot] = DVec3::ZERO;
+                        }
+                        continue;
                     }
-                    continue;
+                    let dist = dist2.sqrt();
+                    let n = d / dist;
+                    let delta_n = ri + rj - dist;
+                    let (arm_i, arm_j) = (ri - 0.5 * delta_n, rj - 0.5 * delta_n);
+                    let v_rel = v[j].0 - vi - (arm_j * w[j].0 + arm_i * wi).cross(n);
+                    let point = ContactPoint { n, delta_n, r_star: ri * rj / (ri + rj), m_star: 1.0 / (inv_mi + inv_mj), v_rel };
+                    let res = hertz_mindlin(table.get(mat[i].0, mat[j].0), &point, clip, &mut shears[slot], dt);
+                    let n_cross_f = n.cross(res.force_on_i);
+                    fi += res.force_on_i;
+                    ti += arm_i * n_cross_f;
+                    outputs[slot] = PairOutput { force: res.force_on_i, torque_second: arm_j * n_cross_f };
+                    *normal = if res.normal == 0.0 { f64::MIN_POSITIVE } else { res.normal };
                 }
-                let dist = dist2.sqrt();
-                let n = d / dist;
-                let delta_n = ri + rj - dist;
-                let inv_m = |k: usize| if motion[k] == Motion::Fixed { 0.0 } else { 1.0 / m[k].0 };
-                let (arm_i, arm_j) = (ri - 0.5 * delta_n, rj - 0.5 * delta_n);
-                let v_rel = v[j].0 - v[i].0 - (arm_j * w[j].0 + arm_i * w[i].0).cross(n);
-                let point = ContactPoint { n, delta_n, r_star: ri * rj / (ri + rj), m_star: 1.0 / (inv_m(i) + inv_m(j)), v_rel };
-                let f = hertz_mindlin(table.get(mat[i].0, mat[j].0), &point, clip, shear, dt);
-                let n_cross_f = n.cross(f.force_on_i);
-                *out = PairOutput { force: f.force_on_i, torque_first: arm_i * n_cross_f, torque_second: arm_j * n_cross_f };
-                *normal = if f.normal == 0.0 { f64::MIN_POSITIVE } else { f.normal };
+                f.0 += fi;
+                t.0 += ti;
             }
         });
 }
 
-/// Adds every particle's share of the pair forces, in neighbour-list order.
+/// Adds to every particle the shares of the pairs it is second in, in list order.
 pub fn gather_pair_forces(
     list: Res<NeighborList>,
     contacts: Res<PairContacts>,
@@ -131,26 +158,16 @@ pub fn gather_pair_forces(
         .into_par_iter()
         .enumerate()
         .for_each(|(c, (fs, ts))| {
-            for (k, (f, t)) in fs.iter_mut().zip(ts).enumerate() {
-                let p = c * CHUNK + k;
-                let (mut fp, mut tp) = (DVec3::ZERO, DVec3::ZERO);
-                for k in list.first_start[p] as usize..list.first_start[p + 1] as usize {
-                    if contacts.normal[k] != 0.0 {
-                        let o = &contacts.output[k];
-                        fp += o.force;
-                        tp += o.torque_first;
-                    }
-                }
+            for (q, (f, t)) in fs.iter_mut().zip(ts).enumerate() {
+                let p = c * CHUNK + q;
                 for &k in &list.second[list.second_start[p] as usize..list.second_start[p + 1] as usize] {
                     let k = k as usize;
                     if contacts.normal[k] != 0.0 {
                         let o = &contacts.output[k];
-                        fp -= o.force;
-                        tp += o.torque_second;
+                        f.0 -= o.force;
+                        t.0 += o.torque_second;
                     }
                 }
-                f.0 += fp;
-                t.0 += tp;
             }
         });
 }

@@ -104,7 +104,8 @@ pub fn final_kick(solver: Res<SolverParams>, clock: Res<Clock>, mut blowup: ResM
                 if motion[p] == Motion::Free {
                     (v.0, w.0) = half_kick(v.0, w.0, f[p].0, t[p].0, m[p].0, inertia[p].0, g, 0.5 * dt);
                 }
-                if first_bad.is_none() && !(x[p].0.is_finite() && v.0.is_finite() && w.0.is_finite()) {
+                // x is finite while v was at the previous step, so checking v and ω suffices.
+                if first_bad.is_none() && !(v.0.is_finite() && w.0.is_finite()) {
                     first_bad = Some(p);
                 }
             }

@@ -18,7 +18,7 @@ use crate::broad_phase::{carry_over, grid::max_displacement_sq, group_starts, NE
 use crate::components::*;
 use crate::contact::{hertz_mindlin, ContactPoint};
 use crate::material::InteractionTable;
-use crate::particles::single_table;
+use crate::particles::{single_table, split_by_chunks, CHUNK};
 use crate::plugin::Plugin;
 use crate::scenario::Scene;
 use crate::schedule::StepSet;
@@ -194,25 +194,14 @@ pub fn compute_wall_contacts(
     }
     let c = &mut *contacts;
     let (start, keys) = (&c.start, &c.keys);
-    // Split the candidate buffers at fixed particle-chunk boundaries so each task owns its
-    // piece; chunking never depends on the thread count.
-    const CHUNK: usize = 256;
-    let n = x.len();
-    let mut pieces: Vec<(&mut [DVec3], &mut [f64])> = Vec::with_capacity(n.div_ceil(CHUNK));
-    let (mut s_rest, mut n_rest) = (&mut c.shear[..], &mut c.normal[..]);
-    for ch in 0..n.div_ceil(CHUNK) {
-        let len = (start[((ch + 1) * CHUNK).min(n)] - start[ch * CHUNK]) as usize;
-        let (s, sr) = std::mem::take(&mut s_rest).split_at_mut(len);
-        let (nn, nr) = std::mem::take(&mut n_rest).split_at_mut(len);
-        pieces.push((s, nn));
-        s_rest = sr;
-        n_rest = nr;
-    }
+    // Split the candidate buffers at the fixed particle chunks, so each task owns its piece.
+    let pieces: Vec<(&mut [DVec3], &mut [f64])> =
+        split_by_chunks(&mut c.shear, start).into_iter().zip(split_by_chunks(&mut c.normal, start)).collect();
     let ctx = WallStep { table: &table, walls: &walls, keys, dt: solver.dt, clip: solver.clip };
     (
         force.bypass_change_detection().par_chunks_mut(CHUNK),
         torque.bypass_change_detection().par_chunks_mut(CHUNK),
-        pieces.par_iter_mut(),
+        pieces,
     )
         .into_par_iter()
         .enumerate()
