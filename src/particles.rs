@@ -4,6 +4,27 @@
 //! yields exactly one table. Table rows are the particle indices used by the neighbour
 //! list, the contact history and every hot loop.
 
+use crate::components::*;
+use bevy_ecs::prelude::*;
+
+/// What a force system reads of each particle, and the force and torque it adds to.
+pub type ForceQuery<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static Position,
+        &'static Velocity,
+        &'static AngularVelocity,
+        &'static Radius,
+        &'static Mass,
+        &'static MaterialIndex,
+        &'static Motion,
+        &'static mut Force,
+        &'static mut Torque,
+    ),
+    With<Particle>,
+>;
+
 /// Returns the single table of a contiguous particle query, or `None` when there are no
 /// particles yet.
 ///

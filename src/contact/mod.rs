@@ -13,7 +13,7 @@ pub use hertz_mindlin::{hertz_mindlin, ContactForce, ContactPoint, NormalForceCl
 use crate::broad_phase::{NeighborList, NEW_PAIR};
 use crate::components::*;
 use crate::material::InteractionTable;
-use crate::particles::{single_table, split_by_chunks, CHUNK};
+use crate::particles::{single_table, split_by_chunks, ForceQuery, CHUNK};
 use crate::plugin::Plugin;
 use crate::scenario::Scene;
 use crate::schedule::StepSet;
@@ -61,22 +61,6 @@ impl PairContacts {
     }
 }
 
-type ContactQuery<'w, 's> = Query<
-    'w,
-    's,
-    (
-        &'static Position,
-        &'static Velocity,
-        &'static AngularVelocity,
-        &'static Radius,
-        &'static Mass,
-        &'static MaterialIndex,
-        &'static Motion,
-        &'static mut Force,
-        &'static mut Torque,
-    ),
-    With<Particle>,
->;
 
 /// Evaluates Hertz-Mindlin on every pair of the neighbour list; adds the first particle's
 /// share of force and torque and stores the second's.
@@ -85,7 +69,7 @@ pub fn compute_pair_contacts(
     mut contacts: ResMut<PairContacts>,
     table: Res<InteractionTable>,
     solver: Res<SolverParams>,
-    mut particles: ContactQuery,
+    mut particles: ForceQuery,
 ) {
     let Some((x, v, w, r, m, mat, motion, mut force, mut torque)) =
         single_table(particles.contiguous_iter_mut().expect("dense particle table"))

@@ -18,7 +18,7 @@ use crate::broad_phase::{carry_over, grid::max_displacement_sq, group_starts, NE
 use crate::components::*;
 use crate::contact::{hertz_mindlin, ContactPoint};
 use crate::material::InteractionTable;
-use crate::particles::{single_table, split_by_chunks, CHUNK};
+use crate::particles::{single_table, split_by_chunks, ForceQuery, CHUNK};
 use crate::plugin::Plugin;
 use crate::scenario::Scene;
 use crate::schedule::StepSet;
@@ -156,22 +156,6 @@ pub fn move_walls(solver: Res<SolverParams>, mut walls: Query<(&Wall, &mut WallO
     }
 }
 
-type WallParticleQuery<'w, 's> = Query<
-    'w,
-    's,
-    (
-        &'static Position,
-        &'static Velocity,
-        &'static AngularVelocity,
-        &'static Radius,
-        &'static Mass,
-        &'static MaterialIndex,
-        &'static Motion,
-        &'static mut Force,
-        &'static mut Torque,
-    ),
-    With<Particle>,
->;
 
 /// Evaluates every particle's wall candidates and adds the forces.
 pub fn compute_wall_contacts(
@@ -179,7 +163,7 @@ pub fn compute_wall_contacts(
     table: Res<InteractionTable>,
     solver: Res<SolverParams>,
     wall_query: Query<(&WallIndex, &Wall, &WallOffset)>,
-    mut particles: WallParticleQuery,
+    mut particles: ForceQuery,
 ) {
     let Some((x, v, w, r, m, mat, motion, mut force, mut torque)) =
         single_table(particles.contiguous_iter_mut().expect("dense particle table"))
