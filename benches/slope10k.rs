@@ -23,12 +23,15 @@ fn main() {
             let start = Instant::now();
             sim.run_steps(steps, |_| {}).unwrap();
             let wall = start.elapsed().as_secs_f64();
-            let rebuilds = sim.world.resource::<flexdem::broad_phase::NeighborList>().generation;
+            let list = sim.world.resource::<flexdem::broad_phase::NeighborList>();
+            let rebuilds = (list.generation, list.pairs.len());
             (n * steps as f64 / wall, global_sample(&mut sim.world), rebuilds)
         });
         println!(
-            "slope10k  {threads} thread(s): {:>6.2} M particle-steps/s   ({steps} steps, {rebuilds} list rebuilds, E_kin trans {:.4e} J, rot {:.4e} J, {} contacts)",
+            "slope10k  {threads} thread(s): {:>6.2} M particle-steps/s   ({steps} steps, {} list rebuilds, {} listed pairs, E_kin trans {:.4e} J, rot {:.4e} J, {} contacts)",
             rate / 1e6,
+            rebuilds.0,
+            rebuilds.1,
             sample.kinetic_translational,
             sample.kinetic_rotational,
             sample.contacts

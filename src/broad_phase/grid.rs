@@ -114,11 +114,11 @@ pub fn find_pairs(positions: &[DVec3], radii: &[f64], skin: f64) -> Vec<[u32; 2]
 
 /// Largest squared displacement of any particle from its reference position.
 pub fn max_displacement_sq<P: Copy + Sync + Into<DVec3>>(positions: &[P], reference: &[DVec3]) -> f64 {
+    const CHUNK: usize = 2048;
     positions
-        .par_iter()
-        .zip(reference.par_iter())
-        .with_min_len(1024)
-        .map(|(x, x0)| (*x).into().distance_squared(*x0))
+        .par_chunks(CHUNK)
+        .zip(reference.par_chunks(CHUNK))
+        .map(|(xs, x0s)| xs.iter().zip(x0s).fold(0.0f64, |m, (x, x0)| m.max((*x).into().distance_squared(*x0))))
         .reduce(|| 0.0, f64::max)
 }
 

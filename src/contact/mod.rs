@@ -102,14 +102,16 @@ pub fn compute_pair_contacts(
                     let d = x[j].0 - xi;
                     let rj = r[j].0;
                     let dist2 = d.length_squared();
-                    let inv_mj = if motion[j] == Motion::Fixed { 0.0 } else { 1.0 / m[j].0 };
-                    if dist2 >= (ri + rj) * (ri + rj) || inv_mi + inv_mj == 0.0 {
+                    // Most listed pairs are within the skin but not touching: decide cheaply.
+                    let apart = dist2 >= (ri + rj) * (ri + rj);
+                    if apart || (inv_mi == 0.0 && motion[j] == Motion::Fixed) {
                         if *normal != 0.0 {
                             *normal = 0.0;
                             shears[slot] = DVec3::ZERO;
                         }
                         continue;
                     }
+                    let inv_mj = if motion[j] == Motion::Fixed { 0.0 } else { 1.0 / m[j].0 };
                     let dist = dist2.sqrt();
                     let n = d / dist;
                     let delta_n = ri + rj - dist;

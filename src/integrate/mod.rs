@@ -97,19 +97,18 @@ pub fn final_kick(solver: Res<SolverParams>, clock: Res<Clock>, mut blowup: ResM
         .into_par_iter()
         .enumerate()
         .filter_map(|(c, (vs, ws))| {
-            let base = c * CHUNK;
-            let mut first_bad = None;
-            for (k, (v, w)) in vs.iter_mut().zip(ws).enumerate() {
-                let p = base + k;
-                if motion[p] == Motion::Free {
-                    (v.0, w.0) = half_kick(v.0, w.0, f[p].0, t[p].0, m[p].0, inertia[p].0, g, 0.5 * dt);
+            let rows = c * CHUNK..c * CHUNK + vs.len();
+            let (f, t, m, inertia, motion) = (&f[rows.clone()], &t[rows.clone()], &m[rows.clone()], &inertia[rows.clone()], &motion[rows]);
+            let mut finite = true;
+            for (k, (v, w)) in vs.iter_mut().zip(ws.iter_mut()).enumerate() {
+                if motion[k] == Motion::Free {
+                    (v.0, w.0) = half_kick(v.0, w.0, f[k].0, t[k].0, m[k].0, inertia[k].0, g, 0.5 * dt);
                 }
                 // x is finite while v was at the previous step, so checking v and ω suffices.
-                if first_bad.is_none() && !(v.0.is_finite() && w.0.is_finite()) {
-                    first_bad = Some(p);
-                }
+                finite &= v.0.is_finite() & w.0.is_finite();
             }
-            first_bad
+            let first_bad = || vs.iter().zip(ws.iter()).position(|(v, w)| !(v.0.is_finite() && w.0.is_finite()));
+            if finite { None } else { first_bad().map(|k| c * CHUNK + k) }
         })
         .min();
     if let Some(k) = bad {
