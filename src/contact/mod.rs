@@ -187,23 +187,30 @@ pub fn apply_rolling_friction(
         return;
     };
     let walls = walls.as_deref();
-    torque.bypass_change_detection().par_iter_mut().enumerate().with_min_len(512).for_each(|(p, t)| {
-        let speed = w[p].0.length();
-        if speed == 0.0 {
-            return;
+    // Without a second particle there is no neighbour list, only walls.
+    let pairs_listed = list.first_start.len() == w.len() + 1;
+    torque.bypass_change_detection().par_chunks_mut(CHUNK).enumerate().for_each(|(c, ts)| {
+        for (q, t) in ts.iter_mut().enumerate() {
+            let p = c * CHUNK + q;
+            let speed = w[p].0.length();
+            if speed == 0.0 {
+                continue;
+            }
+            let mu_fn = |k: usize, other: usize| table.get(mat[p].0, mat[other].0).rolling_friction * contacts.normal[k].max(0.0);
+            let mut sum = 0.0;
+            if pairs_listed {
+                for k in list.first_start[p] as usize..list.first_start[p + 1] as usize {
+                    sum += mu_fn(k, list.pairs[k][1] as usize);
+                }
+                for &k in &list.second[list.second_start[p] as usize..list.second_start[p + 1] as usize] {
+                    sum += mu_fn(k as usize, list.pairs[k as usize][0] as usize);
+                }
+            }
+            if let Some(walls) = walls {
+                sum += walls.rolling_load(p, mat[p].0, &table);
+            }
+            t.0 -= sum * r[p].0 / speed * w[p].0;
         }
-        let mu_fn = |k: usize, other: usize| table.get(mat[p].0, mat[other].0).rolling_friction * contacts.normal[k].max(0.0);
-        let mut sum = 0.0;
-        for k in list.first_start[p] as usize..list.first_start[p + 1] as usize {
-            sum += mu_fn(k, list.pairs[k][1] as usize);
-        }
-        for &k in &list.second[list.second_start[p] as usize..list.second_start[p + 1] as usize] {
-            sum += mu_fn(k as usize, list.pairs[k as usize][0] as usize);
-        }
-        if let Some(walls) = walls {
-            sum += walls.rolling_load(p, mat[p].0, &table);
-        }
-        t.0 -= sum * r[p].0 / speed * w[p].0;
     });
 }
 
