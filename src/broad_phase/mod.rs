@@ -39,6 +39,9 @@ pub struct NeighborList {
     pub reference: Vec<DVec3>,
     /// Number of rebuilds so far; changes whenever `pairs` does.
     pub generation: u64,
+    /// Largest displacement of any particle since the last rebuild, m (updated every step;
+    /// other candidate lists, such as the wall contacts, bound their own staleness with it).
+    pub max_displacement: f64,
 }
 
 impl NeighborList {
@@ -72,12 +75,16 @@ impl NeighborList {
         self.reference.clear();
         self.reference.extend_from_slice(positions);
         self.generation += 1;
+        self.max_displacement = 0.0;
     }
 
-    /// True when the list must be rebuilt for these positions.
-    pub fn is_stale<P: Copy + Sync + Into<DVec3>>(&self, positions: &[P]) -> bool {
-        positions.len() != self.reference.len()
-            || grid::max_displacement_sq(positions, &self.reference) > 0.25 * self.skin * self.skin
+    /// Updates `max_displacement`; true when the list must be rebuilt for these positions.
+    pub fn is_stale<P: Copy + Sync + Into<DVec3>>(&mut self, positions: &[P]) -> bool {
+        if positions.len() != self.reference.len() {
+            return true;
+        }
+        self.max_displacement = grid::max_displacement_sq(positions, &self.reference).sqrt();
+        self.max_displacement > 0.5 * self.skin
     }
 }
 

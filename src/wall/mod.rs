@@ -14,7 +14,7 @@ mod stl;
 pub use shape::{TriMesh, Wall, WallOffset, WallShape};
 pub use stl::parse_stl;
 
-use crate::broad_phase::{carry_over, grid::max_displacement_sq, group_starts, NEW_PAIR};
+use crate::broad_phase::{carry_over, grid::max_displacement_sq, group_starts, NeighborList, NEW_PAIR};
 use crate::components::*;
 use crate::contact::{hertz_mindlin, ContactPoint};
 use crate::material::InteractionTable;
@@ -50,6 +50,8 @@ pub struct WallContacts {
     pub wall_material: Vec<u16>,
     reference: Vec<DVec3>,
     wall_reference: Vec<DVec3>,
+    list_generation: u64,
+    displacement_at_build: f64,
     /// Number of rebuilds.
     pub generation: u64,
 }
@@ -70,16 +72,23 @@ impl WallContacts {
         self.normal.iter().filter(|f| **f != 0.0).count()
     }
 
-    fn is_stale(&self, positions: &[Position], walls: &[(&Wall, DVec3)]) -> bool {
+    /// True when some candidate may be missing. With a neighbour list, its per-step
+    /// displacement bound is reused (no extra pass): a particle has moved at most
+    /// `list.max_displacement + displacement_at_build` since this list was built.
+    fn is_stale(&self, positions: &[Position], walls: &[(&Wall, DVec3)], list: Option<&NeighborList>) -> bool {
         if positions.len() != self.reference.len() || walls.len() != self.wall_reference.len() {
             return true;
         }
         let wall_moved = walls.iter().zip(&self.wall_reference).map(|((_, o), r)| o.distance(*r)).fold(0.0, f64::max);
-        let particle_moved = max_displacement_sq(positions, &self.reference).sqrt();
+        let particle_moved = match list {
+            Some(list) if list.generation != self.list_generation => return true,
+            Some(list) => list.max_displacement + self.displacement_at_build,
+            None => max_displacement_sq(positions, &self.reference).sqrt(),
+        };
         particle_moved + wall_moved > 0.5 * self.skin
     }
 
-    fn rebuild(&mut self, positions: &[Position], radii: &[Radius], walls: &[(&Wall, DVec3)]) {
+    fn rebuild(&mut self, positions: &[Position], radii: &[Radius], walls: &[(&Wall, DVec3)], list: Option<&NeighborList>) {
         const CHUNK: usize = 512;
         let n = positions.len();
         let skin = self.skin;
@@ -110,6 +119,8 @@ impl WallContacts {
         self.start = start;
         self.reference = positions.iter().map(|p| p.0).collect();
         self.wall_reference = walls.iter().map(|(_, o)| *o).collect();
+        self.list_generation = list.map_or(0, |l| l.generation);
+        self.displacement_at_build = list.map_or(0.0, |l| l.max_displacement);
         self.generation += 1;
     }
 }
@@ -160,6 +171,7 @@ pub fn move_walls(solver: Res<SolverParams>, mut walls: Query<(&Wall, &mut WallO
 /// Evaluates every particle's wall candidates and adds the forces.
 pub fn compute_wall_contacts(
     mut contacts: ResMut<WallContacts>,
+    list: Option<Res<NeighborList>>,
     table: Res<InteractionTable>,
     solver: Res<SolverParams>,
     wall_query: Query<(&WallIndex, &Wall, &WallOffset)>,
@@ -173,8 +185,9 @@ pub fn compute_wall_contacts(
     let mut walls: Vec<(WallIndex, &Wall, DVec3)> = wall_query.iter().map(|(i, w, o)| (*i, w, o.0)).collect();
     walls.sort_by_key(|w| w.0);
     let walls: Vec<(&Wall, DVec3)> = walls.into_iter().map(|(_, w, o)| (w, o)).collect();
-    if contacts.is_stale(x, &walls) {
-        contacts.rebuild(x, r, &walls);
+    let list = list.as_deref();
+    if contacts.is_stale(x, &walls, list) {
+        contacts.rebuild(x, r, &walls, list);
     }
     let c = &mut *contacts;
     let (start, keys) = (&c.start, &c.keys);
