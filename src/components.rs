@@ -64,13 +64,23 @@ pub struct GroupIndex(pub u16);
 pub struct ParticleId(pub u32);
 
 /// How the integrator treats the particle.
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
 pub enum Motion {
     /// Integrated from forces and gravity.
     #[default]
     Free,
     /// Never moves; takes part in contacts as an immovable sphere.
     Fixed,
+    /// Moves at its initial velocity whatever the forces (a pulling clamp, a conveyor).
+    Driven,
+}
+
+impl Motion {
+    /// 1/m for free particles, 0 for fixed and driven ones (they act as infinitely heavy).
+    #[inline]
+    pub fn inverse_mass(self, mass: f64) -> f64 {
+        if self == Motion::Free { 1.0 / mass } else { 0.0 }
+    }
 }
 
 /// Everything a particle is made of. Spawn particles only through this bundle.

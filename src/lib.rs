@@ -6,10 +6,12 @@
 //! diagnostics) that adds its systems only when the scenario needs them.
 #![warn(missing_docs)]
 
+pub mod bond;
 pub mod broad_phase;
 pub mod components;
 pub mod contact;
 pub mod diagnostics;
+pub mod drive;
 pub mod integrate;
 pub mod material;
 pub mod particles;

@@ -79,10 +79,14 @@ fn check(scene: &Scene) -> ExitCode {
     println!("scenario   {}", scene.scenario.name);
     println!("particles  {}   walls {}", scene.particle_count(), scene.walls.len());
     println!("Rayleigh   {:.4e} s (smallest over particle kinds)", scene.rayleigh_dt);
+    if scene.bond_dt.0.is_finite() {
+        println!("bonds      {:.4e} s (stiffness limit, set by particle {})", scene.bond_dt.0, scene.bond_dt.1);
+    }
+    let (limit, which) = scene.binding_limit();
     println!(
-        "time step  {:.4e} s = {:.1} % of Rayleigh; {} steps for {} s",
+        "time step  {:.4e} s = {:.1} % of the binding {which} limit; {} steps for {} s",
         scene.dt,
-        100.0 * scene.dt / scene.rayleigh_dt,
+        100.0 * scene.dt / limit,
         scene.step_count(),
         scene.scenario.solver.duration
     );

@@ -25,6 +25,10 @@ pub fn all_plugins() -> Vec<Box<dyn Plugin>> {
         Box::new(crate::contact::ParticleContactPlugin),
         Box::new(crate::wall::WallContactPlugin),
         Box::new(crate::contact::RollingFrictionPlugin),
+        Box::new(crate::bond::BondPlugin),
+        Box::new(crate::bond::BreakagePlugin),
+        Box::new(crate::drive::LoadPlugin),
+        Box::new(crate::drive::DampingPlugin),
         Box::new(crate::diagnostics::CsvSeriesPlugin),
     ]
 }

@@ -9,9 +9,10 @@
 //!    more than half the skin.
 //! 4. [`StepSet::Contact`]: Hertz-Mindlin particle–particle, then particle–wall, then
 //!    rolling friction; forces and torques are summed per particle in a fixed order.
-//! 5. [`StepSet::Bond`]: bonded-particle forces (none yet).
-//! 6. [`StepSet::Breakage`]: bond breakage (none yet).
-//! 7. [`StepSet::PostForce`]: dissipators, drives (none yet).
+//! 5. [`StepSet::Bond`]: every parallel bond updates its stored force and moments.
+//! 6. [`StepSet::Breakage`]: bonds whose stresses reach their strength are removed and logged.
+//! 7. [`StepSet::PostForce`]: the surviving bonds' forces are added to their particles, then
+//!    constant loads and global damping (and, later, dissipators).
 //! 8. [`StepSet::IntegrateFinal`]: second half-kick, non-finite guard, clock advance.
 //! 9. [`StepSet::Diagnostics`]: series sampled at their interval.
 //! 10. [`StepSet::Record`]: recordings (none yet).

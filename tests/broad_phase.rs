@@ -12,7 +12,7 @@ fn large_sphere_among_small_ones_finds_every_contact() {
           materials: [(name: \"m\", density: 2500, youngs_modulus: 1e8, poisson: 0.25)],
           interactions: [(between: (\"m\", \"m\"), friction: 0.5, restitution: 0.3)],
           generators: [
-              (material: \"m\", fixed: true, layout: Lattice(radius: 0.01, origin: (-0.15, -0.15, 0), spacing: (0.0199, 0.0199, 0.0199), count: (16, 16, 3))),
+              (material: \"m\", motion: Fixed, layout: Lattice(radius: 0.01, origin: (-0.15, -0.15, 0), spacing: (0.0199, 0.0199, 0.0199), count: (16, 16, 3))),
               (material: \"m\", layout: List([(position: (0.003, -0.002, 0.139), radius: 0.1, velocity: (0.3, 0.1, -0.5))])),
           ])",
     );

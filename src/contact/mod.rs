@@ -94,7 +94,7 @@ pub fn compute_pair_contacts(
             for (q, (f, t)) in fs.iter_mut().zip(ts.iter_mut()).enumerate() {
                 let i = c * CHUNK + q;
                 let (xi, vi, wi, ri) = (x[i].0, v[i].0, w[i].0, r[i].0);
-                let inv_mi = if motion[i] == Motion::Fixed { 0.0 } else { 1.0 / m[i].0 };
+                let inv_mi = motion[i].inverse_mass(m[i].0);
                 let (mut fi, mut ti) = (DVec3::ZERO, DVec3::ZERO);
                 for k in starts[i] as usize..starts[i + 1] as usize {
                     let (j, slot) = (list.pairs[k][1] as usize, k - base);
@@ -104,14 +104,14 @@ pub fn compute_pair_contacts(
                     let dist2 = d.length_squared();
                     // Most listed pairs are within the skin but not touching: decide cheaply.
                     let apart = dist2 >= (ri + rj) * (ri + rj);
-                    if apart || (inv_mi == 0.0 && motion[j] == Motion::Fixed) {
+                    if apart || (inv_mi == 0.0 && motion[j] != Motion::Free) {
                         if *normal != 0.0 {
                             *normal = 0.0;
                             shears[slot] = DVec3::ZERO;
                         }
                         continue;
                     }
-                    let inv_mj = if motion[j] == Motion::Fixed { 0.0 } else { 1.0 / m[j].0 };
+                    let inv_mj = motion[j].inverse_mass(m[j].0);
                     let dist = dist2.sqrt();
                     let n = d / dist;
                     let delta_n = ri + rj - dist;

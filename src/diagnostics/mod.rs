@@ -42,7 +42,7 @@ pub fn global_sample(world: &mut World) -> GlobalSample {
     let time = world.resource::<Clock>().time;
     let mut q = world.query_filtered::<(&Velocity, &AngularVelocity, &Mass, &MomentOfInertia, &Motion), With<Particle>>();
     let (kinetic_translational, kinetic_rotational) = energy::kinetic_energy(
-        q.iter(world).filter(|p| *p.4 == Motion::Free).map(|(v, w, m, i, _)| (v.0, w.0, m.0, i.0)),
+        q.iter(world).filter(|p| *p.4 != Motion::Fixed).map(|(v, w, m, i, _)| (v.0, w.0, m.0, i.0)),
     );
     let contacts = world.get_resource::<PairContacts>().map_or(0, |c| c.touching());
     let wall_contacts = world.get_resource::<WallContacts>().map_or(0, |c| c.touching());

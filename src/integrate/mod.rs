@@ -3,7 +3,7 @@
 //! First half: v += (F/m + g) Δt/2, ω += (T/I) Δt/2, x += v Δt, then F and T are cleared for
 //! the force stages. Second half: the same kicks with the new forces, then the non-finite
 //! guard. Gravity is an acceleration applied in the kicks, not a force. Fixed particles are
-//! not integrated.
+//! not integrated; driven ones drift at their own velocity and are never kicked.
 
 use crate::components::*;
 use crate::particles::{single_table, CHUNK};
@@ -58,9 +58,13 @@ pub fn kick_and_drift(solver: Res<SolverParams>, mut particles: KickQuery) {
             let rows = c * CHUNK..c * CHUNK + xs.len();
             let (m, inertia, motion) = (&m[rows.clone()], &inertia[rows.clone()], &motion[rows]);
             for (k, (((x, v), w), (f, t))) in xs.iter_mut().zip(vs).zip(ws).zip(fs.iter_mut().zip(ts)).enumerate() {
-                if motion[k] == Motion::Free {
-                    (v.0, w.0) = half_kick(v.0, w.0, f.0, t.0, m[k].0, inertia[k].0, g, 0.5 * dt);
-                    x.0 += v.0 * dt;
+                match motion[k] {
+                    Motion::Free => {
+                        (v.0, w.0) = half_kick(v.0, w.0, f.0, t.0, m[k].0, inertia[k].0, g, 0.5 * dt);
+                        x.0 += v.0 * dt;
+                    }
+                    Motion::Driven => x.0 += v.0 * dt,
+                    Motion::Fixed => {}
                 }
                 f.0 = DVec3::ZERO;
                 t.0 = DVec3::ZERO;

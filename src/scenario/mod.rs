@@ -5,6 +5,7 @@
 //! parsing, so the error points at the offending value. `scenarios/*.ron` are commented
 //! examples of every field.
 
+pub mod bonds;
 mod error;
 mod load;
 mod scene;
@@ -33,6 +34,12 @@ pub struct Scenario {
     /// Particle generators, spawned at their start time.
     #[serde(default)]
     pub generators: Vec<GeneratorSpec>,
+    /// Parallel-bond types, referred to by cables and auto-bonding rules.
+    #[serde(default)]
+    pub bond_types: Vec<BondTypeSpec>,
+    /// EDEM-style bond formation between touching particles of two materials.
+    #[serde(default)]
+    pub auto_bonds: Vec<AutoBondSpec>,
     /// Rigid walls.
     #[serde(default)]
     pub walls: Vec<WallSpec>,
@@ -62,6 +69,10 @@ pub struct Solver {
     /// Accept a step above the stability limit (for stability tests only).
     #[serde(default)]
     pub allow_unstable_dt: bool,
+    /// Global viscous damping c, 1/s: adds −c m v to every free particle (0 = off). For
+    /// quasi-static settling only; it is not a physical dissipation.
+    #[serde(default, deserialize_with = "non_negative")]
+    pub damping: f64,
     /// Normal force clipping (default: unclipped, as EDEM).
     #[serde(default)]
     pub normal_force: NormalForceClip,
@@ -124,9 +135,13 @@ pub struct GeneratorSpec {
     /// Initial velocity, m/s.
     #[serde(default)]
     pub velocity: DVec3,
-    /// Fixed particles never move.
+    /// `Free` (default), `Fixed` (never moves) or `Driven` (moves at `velocity` whatever
+    /// the forces).
     #[serde(default)]
-    pub fixed: bool,
+    pub motion: crate::components::Motion,
+    /// Constant external force on each particle, N.
+    #[serde(default)]
+    pub load: DVec3,
     /// Simulated time at which the particles appear, s.
     #[serde(default, deserialize_with = "non_negative")]
     pub start_time: f64,
@@ -169,6 +184,74 @@ pub enum Layout {
     },
     /// Explicitly listed spheres.
     List(Vec<ListedParticle>),
+    /// A cable: spheres along a polyline, bonded to their neighbours.
+    Cable {
+        /// Polyline vertices, m (at least two).
+        points: Vec<DVec3>,
+        /// Sphere radius, m.
+        #[serde(deserialize_with = "positive")]
+        radius: f64,
+        /// Centre spacing, m (default 2 radius: touching spheres).
+        #[serde(default, deserialize_with = "positive_opt")]
+        spacing: Option<f64>,
+        /// Bond type name.
+        bond: String,
+    },
+}
+
+/// A parallel-bond type (PHYSICS.md §2).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BondTypeSpec {
+    /// Name referred to by cables and auto-bonding rules.
+    pub name: String,
+    /// Normal stiffness per unit area S_n, N/m³.
+    #[serde(deserialize_with = "positive")]
+    pub s_n: f64,
+    /// Shear stiffness per unit area S_t, N/m³.
+    #[serde(deserialize_with = "positive")]
+    pub s_t: f64,
+    /// Critical normal stress σ_c, Pa (absent: never breaks in tension).
+    #[serde(default, deserialize_with = "positive_opt")]
+    pub sigma_c: Option<f64>,
+    /// Critical shear stress τ_c, Pa (absent: never breaks in shear).
+    #[serde(default, deserialize_with = "positive_opt")]
+    pub tau_c: Option<f64>,
+    /// Bond radius: `Absolute(m)` or `Scale(f)` × the smaller sphere radius (default Scale(1)).
+    #[serde(default)]
+    pub radius: BondRadius,
+}
+
+/// How the bond radius R_B is given.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+pub enum BondRadius {
+    /// R_B in metres.
+    Absolute(#[serde(deserialize_with = "positive")] f64),
+    /// R_B = f × min(R_i, R_j).
+    Scale(#[serde(deserialize_with = "positive")] f64),
+}
+
+impl Default for BondRadius {
+    fn default() -> Self {
+        BondRadius::Scale(1.0)
+    }
+}
+
+/// Bonds every pair of particles of two materials whose contact radii overlap
+/// (|x_i − x_j| < 2 contact_radius) at time `at`, as EDEM's bond formation does.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AutoBondSpec {
+    /// The two material names.
+    pub between: (String, String),
+    /// Contact radius of the pair, m (the study's Table 2).
+    #[serde(deserialize_with = "positive")]
+    pub contact_radius: f64,
+    /// Bond type name.
+    pub bond: String,
+    /// Formation time, s.
+    #[serde(default, deserialize_with = "non_negative")]
+    pub at: f64,
 }
 
 /// One explicitly listed sphere.

@@ -1,9 +1,11 @@
 //! Resolving a parsed [`Scenario`] into a [`Scene`]: names to indices, generators to
 //! particles, STL files to meshes, and the time step checked against its limit.
 
+use super::bonds::{auto_bond_pairs, bond_time_step, resolve_auto_bonds, resolve_bond_types, AutoBond, ResolvedBondTypes};
 use super::load::Source;
 use super::{Layout, MaterialSpec, Scenario, ScenarioError, TimeStep, WallShapeSpec};
-use crate::components::{AngularVelocity, GroupIndex, Motion, ParticleBundle, Velocity};
+use crate::bond::Bond;
+use crate::components::{AngularVelocity, GroupIndex, ParticleBundle, ParticleId, Velocity};
 use crate::material::{InteractionProps, InteractionTable, Material, MaterialTable};
 use crate::spawn::generators::{self, Placed};
 use crate::timestep::rayleigh_time_step;
@@ -12,13 +14,17 @@ use glam::DVec3;
 use std::path::Path;
 use std::sync::Arc;
 
-/// Particles that appear together at one simulated time.
+/// Particles that appear together at one simulated time, with the bonds among them.
 #[derive(Clone, Debug)]
 pub struct SpawnBatch {
     /// Simulated time of appearance, s.
     pub start_time: f64,
-    /// The particles (ids assigned in scenario order).
+    /// The particles; their ids (= table rows) follow the order of start times.
     pub particles: Vec<ParticleBundle>,
+    /// Bonds between particles of this batch.
+    pub bonds: Vec<Bond>,
+    /// Constant external force on each particle of the batch, N.
+    pub load: DVec3,
 }
 
 /// A validated, resolved scenario: everything the plugins need to build the step.
@@ -44,6 +50,12 @@ pub struct Scene {
     pub skin: f64,
     /// Folder the run writes its outputs to (default `runs/<name>`).
     pub out_dir: std::path::PathBuf,
+    /// Bond types with their radius rules.
+    pub bond_types: ResolvedBondTypes,
+    /// Auto-bonding rules.
+    pub auto_bonds: Vec<AutoBond>,
+    /// Bond stiffness bound on the step and the particle that sets it, s (∞ without bonds).
+    pub bond_dt: (f64, u32),
 }
 
 impl Scene {
@@ -80,10 +92,12 @@ impl Scene {
         let mut batches: Vec<SpawnBatch> = Vec::new();
         let mut particle_materials = Vec::new();
         let mut rayleigh_dt = f64::INFINITY;
-        let mut next_id = 0u32;
-        for (g, generator) in scenario.generators.iter().enumerate() {
+        let bond_types = resolve_bond_types(&scenario.bond_types, src)?;
+        for generator in &scenario.generators {
             let material = need(&generator.material, "a generator")?;
             let m = &materials.materials[material as usize];
+            let mut pairs: Vec<(u32, u32)> = Vec::new();
+            let mut bond_kind = 0;
             let placed: Vec<Placed> = match &generator.layout {
                 Layout::Lattice { radius, origin, spacing, count } => generators::lattice(*radius, *origin, *spacing, *count),
                 Layout::RandomBox { radius_min, radius_max, count, min, max, seed } => {
@@ -97,6 +111,15 @@ impl Scene {
                     .iter()
                     .map(|p| Placed { position: p.position, radius: p.radius, velocity: p.velocity, angular_velocity: p.angular_velocity })
                     .collect(),
+                Layout::Cable { points, radius, spacing, bond } => {
+                    if points.len() < 2 {
+                        return Err(src.error_at("Cable", "a cable needs at least two points"));
+                    }
+                    bond_kind = bond_types.index(bond, src)?;
+                    let placed;
+                    (placed, pairs) = generators::cable(points, *radius, spacing.unwrap_or(2.0 * radius));
+                    placed
+                }
             };
             let group = match &generator.name {
                 Some(name) => {
@@ -113,11 +136,10 @@ impl Scene {
                 .iter()
                 .map(|p| {
                     rayleigh_dt = rayleigh_dt.min(rayleigh_time_step(p.radius, m.density, m.shear_modulus, m.poisson));
-                    let mut b = ParticleBundle::sphere(next_id, p.position, p.radius, m.density, material);
-                    next_id += 1;
+                    let mut b = ParticleBundle::sphere(0, p.position, p.radius, m.density, material);
                     b.group = GroupIndex(group);
-                    b.motion = if generator.fixed { Motion::Fixed } else { Motion::Free };
-                    if !generator.fixed {
+                    b.motion = generator.motion;
+                    if generator.motion != crate::components::Motion::Fixed {
                         b.velocity = Velocity(generator.velocity + p.velocity);
                         b.angular_velocity = AngularVelocity(p.angular_velocity);
                     }
@@ -127,10 +149,34 @@ impl Scene {
             if particles.is_empty() {
                 continue;
             }
-            let _ = g;
-            batches.push(SpawnBatch { start_time: generator.start_time, particles });
+            // Bonds hold batch-local indices until the ids are known.
+            let bonds = pairs
+                .iter()
+                .map(|&(a, b)| Bond {
+                    i: a,
+                    j: b,
+                    kind: bond_kind,
+                    section: bond_types.section(bond_kind, placed[a as usize].radius, placed[b as usize].radius),
+                    formed_at: generator.start_time,
+                })
+                .collect();
+            batches.push(SpawnBatch { start_time: generator.start_time, particles, bonds, load: generator.load });
         }
+        // Ids are table rows: number the particles in the order they will be spawned.
         batches.sort_by(|a, b| a.start_time.total_cmp(&b.start_time));
+        let mut next_id = 0u32;
+        for batch in &mut batches {
+            for bond in &mut batch.bonds {
+                bond.i += next_id;
+                bond.j += next_id;
+            }
+            for p in &mut batch.particles {
+                p.id = ParticleId(next_id);
+                next_id += 1;
+            }
+        }
+        let auto_bonds = resolve_auto_bonds(&scenario.auto_bonds, &materials, &bond_types, src)?;
+        let bond_dt = bond_limit(&batches, &auto_bonds, &bond_types);
 
         // Walls.
         let mut walls = Vec::new();
@@ -192,11 +238,33 @@ impl Scene {
                     0.2 * rayleigh_dt
                 )));
         }
+        if dt > bond_dt.0 && !solver.allow_unstable_dt {
+            return Err(src
+                .error_at("dt", format!(
+                    "the time step {dt:.4e} s is above the bond stiffness limit {:.4e} s (set by particle {}): the run would be unstable",
+                    bond_dt.0, bond_dt.1
+                ))
+                .with_hint(format!("use dt: Fixed({:.2e}) or smaller; set allow_unstable_dt: true only to test instability", 0.5 * bond_dt.0)));
+        }
         let r_min = batches.iter().flat_map(|b| &b.particles).map(|p| p.radius.0).fold(f64::INFINITY, f64::min);
         let skin = solver.skin.unwrap_or(if r_min.is_finite() { 0.4 * r_min } else { 0.01 });
 
         let out_dir = Path::new("runs").join(&scenario.name);
-        Ok(Scene { scenario, materials, interactions, spawns: batches, groups, walls, rayleigh_dt, dt, skin, out_dir })
+        Ok(Scene {
+            scenario,
+            materials,
+            interactions,
+            spawns: batches,
+            groups,
+            walls,
+            rayleigh_dt,
+            dt,
+            skin,
+            out_dir,
+            bond_types,
+            auto_bonds,
+            bond_dt,
+        })
     }
 
     /// Total number of particles over all spawn batches.
@@ -204,10 +272,38 @@ impl Scene {
         self.spawns.iter().map(|b| b.particles.len()).sum()
     }
 
+    /// Number of bonds the generators make (auto-bonds form during the run).
+    pub fn explicit_bond_count(&self) -> usize {
+        self.spawns.iter().map(|b| b.bonds.len()).sum()
+    }
+
+    /// The binding stability limit: the Rayleigh step or the bond stiffness bound.
+    pub fn binding_limit(&self) -> (f64, &'static str) {
+        if self.bond_dt.0 < self.rayleigh_dt { (self.bond_dt.0, "bond stiffness") } else { (self.rayleigh_dt, "Rayleigh") }
+    }
+
     /// Number of steps that cover the duration.
     pub fn step_count(&self) -> u64 {
         (self.scenario.solver.duration / self.dt).round().max(1.0) as u64
     }
+}
+
+/// The bond stiffness bound over generated bonds and the auto-bonds that form at t = 0.
+fn bond_limit(batches: &[SpawnBatch], auto_bonds: &[AutoBond], types: &ResolvedBondTypes) -> (f64, u32) {
+    let all = || batches.iter().flat_map(|b| &b.particles);
+    let (x, mat): (Vec<DVec3>, Vec<u16>) = all().map(|p| (p.position.0, p.material.0)).unzip();
+    let radius: Vec<f64> = all().map(|p| p.radius.0).collect();
+    let mut bonds: Vec<_> =
+        batches.iter().flat_map(|b| &b.bonds).map(|b| (b.i, b.j, b.section, types.types.params[b.kind as usize])).collect();
+    for rule in auto_bonds.iter().filter(|r| r.at == 0.0) {
+        for (a, b) in auto_bond_pairs(rule, &x, &mat) {
+            let section = types.section(rule.kind, radius[a as usize], radius[b as usize]);
+            bonds.push((a, b, section, types.types.params[rule.kind as usize]));
+        }
+    }
+    let mass: Vec<f64> = all().map(|p| p.mass.0).collect();
+    let inertia: Vec<f64> = all().map(|p| p.inertia.0).collect();
+    bond_time_step(&bonds, &mass, &inertia).unwrap_or((f64::INFINITY, 0))
 }
 
 fn resolve_materials(specs: &[MaterialSpec], src: &Source) -> Result<MaterialTable, ScenarioError> {

@@ -37,6 +37,21 @@ pub fn lattice(radius: f64, origin: DVec3, spacing: DVec3, count: (u32, u32, u32
     out
 }
 
+/// Spheres along a polyline at (about) the given centre spacing, the first on the first
+/// point and the last on the last; each segment is divided evenly. Returns the spheres and
+/// the consecutive pairs to bond.
+pub fn cable(points: &[DVec3], radius: f64, spacing: f64) -> (Vec<Placed>, Vec<(u32, u32)>) {
+    let mut out = vec![Placed::at(points[0], radius)];
+    for seg in points.windows(2) {
+        let n = ((seg[1] - seg[0]).length() / spacing).round().max(1.0) as usize;
+        for k in 1..=n {
+            out.push(Placed::at(seg[0].lerp(seg[1], k as f64 / n as f64), radius));
+        }
+    }
+    let bonds = (1..out.len() as u32).map(|k| (k - 1, k)).collect();
+    (out, bonds)
+}
+
 /// SplitMix64: a tiny, well-mixed generator; the seed fully determines the packing.
 struct SplitMix64(u64);
 
@@ -104,6 +119,15 @@ mod tests {
         assert_eq!(p.len(), 10_000);
         assert_eq!(p[1].position, DVec3::new(0.6 + 0.21, 0.155, 0.11));
         assert!((p[9999].position - DVec3::new(0.6 + 24.0 * 0.21, 0.155 + 19.0 * 0.21, 0.11 + 19.0 * 0.21)).length() < 1e-12);
+    }
+
+    #[test]
+    fn cable_spacing_and_bonds() {
+        let (p, b) = cable(&[DVec3::ZERO, DVec3::new(1.0, 0.0, 0.0), DVec3::new(1.0, 0.4, 0.0)], 0.02, 0.04);
+        assert_eq!(p.len(), 1 + 25 + 10);
+        assert_eq!(b.len(), p.len() - 1);
+        assert!((p[25].position - DVec3::new(1.0, 0.0, 0.0)).length() < 1e-12);
+        assert!((p[1].position.x - 0.04).abs() < 1e-12);
     }
 
     #[test]

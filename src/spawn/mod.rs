@@ -28,6 +28,7 @@ pub fn spawn_due(world: &mut World) {
     };
     for batch in due {
         world.spawn_batch(batch.particles);
+        world.spawn_batch(batch.bonds.into_iter().map(|b| (b, crate::bond::BondState::default())));
     }
 }
 

@@ -208,7 +208,7 @@ pub fn compute_wall_contacts(
                 let p = ch * CHUNK + q;
                 let (lo, hi) = (start[p] as usize - base, start[p + 1] as usize - base);
                 normal[lo..hi].fill(0.0);
-                if motion[p] != Motion::Fixed && hi > lo {
+                if motion[p] == Motion::Free && hi > lo {
                     let body = WallBody { x: x[p].0, v: v[p].0, w: w[p].0, r: r[p].0, m: m[p].0, material: mat[p].0 };
                     let (df, dtq) = ctx.particle(&body, start[p] as usize, &mut shear[lo..hi], &mut normal[lo..hi], hits);
                     f.0 += df;

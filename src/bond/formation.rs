@@ -1,0 +1,50 @@
+//! EDEM-style bond formation: at its time, an auto-bonding rule bonds every pair of its two
+//! materials whose contact radii overlap.
+
+use super::{Bond, BondState};
+use crate::components::*;
+use crate::scenario::bonds::{auto_bond_pairs, AutoBond};
+use crate::scenario::bonds::ResolvedBondTypes;
+use crate::solver::Clock;
+use bevy_ecs::prelude::*;
+use rustc_hash::FxHashSet;
+
+/// Rules that have not fired yet, with what they need to size new bonds.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct PendingAutoBonds {
+    /// Rules in scenario order.
+    pub rules: Vec<AutoBond>,
+    /// Bond types with their radius rules.
+    pub types: ResolvedBondTypes,
+}
+
+/// Forms the bonds of every rule whose time has come (pairs already bonded are skipped).
+pub fn form_auto_bonds(world: &mut World) {
+    let time = world.resource::<Clock>().time;
+    let due: Vec<AutoBond> = {
+        let mut pending = world.resource_mut::<PendingAutoBonds>();
+        let (due, later) = pending.rules.drain(..).partition(|r| r.at <= time + 1e-12);
+        pending.rules = later;
+        due
+    };
+    if due.is_empty() {
+        return;
+    }
+    let types = world.resource::<PendingAutoBonds>().types.clone();
+    let mut q = world.query_filtered::<(&ParticleId, &Position, &Radius, &MaterialIndex), With<Particle>>();
+    let mut rows: Vec<(u32, glam::DVec3, f64, u16)> = q.iter(world).map(|(id, x, r, m)| (id.0, x.0, r.0, m.0)).collect();
+    rows.sort_by_key(|r| r.0);
+    let x: Vec<glam::DVec3> = rows.iter().map(|r| r.1).collect();
+    let mat: Vec<u16> = rows.iter().map(|r| r.3).collect();
+    let mut existing: FxHashSet<(u32, u32)> = world.query::<&Bond>().iter(world).map(|b| (b.i.min(b.j), b.i.max(b.j))).collect();
+    let mut new_bonds = Vec::new();
+    for rule in due {
+        for (a, b) in auto_bond_pairs(&rule, &x, &mat) {
+            if existing.insert((a, b)) {
+                let section = types.section(rule.kind, rows[a as usize].2, rows[b as usize].2);
+                new_bonds.push((Bond { i: a, j: b, kind: rule.kind, section, formed_at: time }, BondState::default()));
+            }
+        }
+    }
+    world.spawn_batch(new_bonds);
+}

@@ -1,0 +1,242 @@
+//! Bonded particles: the parallel bond ([`parallel_bond`]) between pairs of particles.
+//! Plugins: [`BondPlugin`] (forces), [`BreakagePlugin`] (failure).
+//!
+//! Bonds are entities ([`Bond`], [`BondState`]) in one table, so the hot loop reads them as
+//! dense slices. Each step: the Bond stage updates every bond's stored loads from the
+//! particles' motion; the Breakage stage removes the bonds that fail (and logs them); the
+//! PostForce stage adds the surviving bonds' forces to their particles, each particle
+//! summing its bonds in a fixed order. Hertz-Mindlin keeps acting where bonded spheres
+//! overlap.
+
+pub mod formation;
+pub mod parallel_bond;
+
+pub use parallel_bond::{BondAction, BondLoads, BondParams, BreakCriterion, Section};
+
+use crate::broad_phase::group_starts;
+use crate::components::*;
+use crate::particles::{single_table, CHUNK};
+use crate::plugin::Plugin;
+use crate::scenario::Scene;
+use crate::schedule::StepSet;
+use crate::solver::{Clock, SolverParams};
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+use parallel_bond::{breaks, update_parallel_bond, BondKinematics};
+use rayon::prelude::*;
+
+/// A bond between the particles in table rows `i` and `j` (= their [`ParticleId`]s).
+#[derive(Component, Clone, Copy, Debug, PartialEq)]
+pub struct Bond {
+    /// First particle.
+    pub i: u32,
+    /// Second particle.
+    pub j: u32,
+    /// Index into [`BondTypes`].
+    pub kind: u16,
+    /// Cross-section.
+    pub section: Section,
+    /// Simulated time the bond formed, s.
+    pub formed_at: f64,
+}
+
+/// Loads stored in a bond and what it exerts this step.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct BondState {
+    /// Stored force and moments.
+    pub loads: BondLoads,
+    /// Force and torques of this step.
+    pub action: BondAction,
+}
+
+/// Parameters of every bond type, with their names.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct BondTypes {
+    /// Names from the scenario.
+    pub names: Vec<String>,
+    /// Parameters, indexed by [`Bond::kind`].
+    pub params: Vec<BondParams>,
+}
+
+/// A bond that broke.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BrokenBond {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Particle ids.
+    pub particles: (u32, u32),
+    /// Bond type name.
+    pub kind: String,
+    /// Bond centre, m.
+    pub position: DVec3,
+    /// σ_max at failure, Pa.
+    pub sigma_max: f64,
+    /// τ_max at failure, Pa.
+    pub tau_max: f64,
+    /// The criterion that failed.
+    pub criterion: BreakCriterion,
+}
+
+/// Every broken bond, in order of failure.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct BrokenBonds(pub Vec<BrokenBond>);
+
+/// Bonds of each particle (bond table rows), for the deterministic force sum.
+#[derive(Resource, Debug, Default)]
+pub struct BondTopology {
+    bonds: usize,
+    as_i_start: Vec<u32>,
+    as_i: Vec<u32>,
+    as_j_start: Vec<u32>,
+    as_j: Vec<u32>,
+}
+
+impl BondTopology {
+    fn rebuild(&mut self, bonds: &[Bond], particles: usize) {
+        let by = |end: fn(&Bond) -> u32| {
+            let mut rows: Vec<u32> = (0..bonds.len() as u32).collect();
+            rows.sort_by_key(|&b| (end(&bonds[b as usize]), b));
+            let start = group_starts(particles, rows.iter().map(|&b| end(&bonds[b as usize])));
+            (start, rows)
+        };
+        (self.as_i_start, self.as_i) = by(|b| b.i);
+        (self.as_j_start, self.as_j) = by(|b| b.j);
+        self.bonds = bonds.len();
+    }
+}
+
+type BondKinematicsQuery<'w, 's> =
+    Query<'w, 's, (&'static Position, &'static Velocity, &'static AngularVelocity), With<Particle>>;
+
+/// Updates every bond's stored loads and this step's action.
+pub fn update_bonds(
+    types: Res<BondTypes>,
+    solver: Res<SolverParams>,
+    particles: BondKinematicsQuery,
+    mut bonds: Query<(&Bond, &mut BondState)>,
+) {
+    let Some((x, v, w)) = single_table(particles.contiguous_iter().expect("dense particle table")) else { return };
+    let Some((bond, mut state)) = single_table(bonds.contiguous_iter_mut().expect("dense bond table")) else { return };
+    let dt = solver.dt;
+    state.bypass_change_detection().par_chunks_mut(CHUNK).zip(bond.par_chunks(CHUNK)).for_each(|(states, bonds)| {
+        for (s, b) in states.iter_mut().zip(bonds) {
+            let (i, j) = (b.i as usize, b.j as usize);
+            let k = BondKinematics { x_i: x[i].0, x_j: x[j].0, v_i: v[i].0, v_j: v[j].0, w_i: w[i].0, w_j: w[j].0 };
+            s.action = update_parallel_bond(&types.params[b.kind as usize], &b.section, &mut s.loads, &k, dt);
+        }
+    });
+}
+
+/// Adds the bonds' forces and torques to their particles, in bond order per particle.
+pub fn apply_bond_forces(
+    mut topology: ResMut<BondTopology>,
+    bonds: Query<(&Bond, &BondState)>,
+    mut particles: Query<(&mut Force, &mut Torque), With<Particle>>,
+) {
+    let Some((mut force, mut torque)) = single_table(particles.contiguous_iter_mut().expect("dense particle table")) else { return };
+    let (bond, state): (&[Bond], &[BondState]) =
+        single_table(bonds.contiguous_iter().expect("dense bond table")).unwrap_or((&[], &[]));
+    if topology.bonds != bond.len() || topology.as_i_start.len() != force.len() + 1 {
+        topology.rebuild(bond, force.len());
+    }
+    let t = &*topology;
+    (force.bypass_change_detection().par_chunks_mut(CHUNK), torque.bypass_change_detection().par_chunks_mut(CHUNK))
+        .into_par_iter()
+        .enumerate()
+        .for_each(|(c, (fs, ts))| {
+            for (q, (f, tq)) in fs.iter_mut().zip(ts).enumerate() {
+                let p = c * CHUNK + q;
+                for &b in &t.as_i[t.as_i_start[p] as usize..t.as_i_start[p + 1] as usize] {
+                    let a = &state[b as usize].action;
+                    f.0 -= a.force_on_j;
+                    tq.0 += a.torque_on_i;
+                }
+                for &b in &t.as_j[t.as_j_start[p] as usize..t.as_j_start[p + 1] as usize] {
+                    let a = &state[b as usize].action;
+                    f.0 += a.force_on_j;
+                    tq.0 += a.torque_on_j;
+                }
+            }
+        });
+}
+
+/// Removes the bonds whose stresses reach their strength and records them.
+pub fn break_bonds(
+    mut commands: Commands,
+    types: Res<BondTypes>,
+    clock: Res<Clock>,
+    solver: Res<SolverParams>,
+    mut log: ResMut<BrokenBonds>,
+    bonds: Query<(Entity, &Bond, &BondState)>,
+    positions: Query<&Position, With<Particle>>,
+) {
+    let Some((entity, bond, state)) = single_table(bonds.contiguous_iter().expect("dense bond table")) else { return };
+    let failing: Vec<usize> = (0..bond.len())
+        .into_par_iter()
+        .with_min_len(CHUNK)
+        .filter(|&b| breaks(&types.params[bond[b].kind as usize], &bond[b].section, &state[b].loads).is_some())
+        .collect();
+    if failing.is_empty() {
+        return;
+    }
+    let x = single_table(positions.contiguous_iter().expect("dense particle table")).unwrap_or(&[]);
+    for b in failing {
+        let (bd, loads) = (&bond[b], &state[b].loads);
+        let (criterion, sigma_max, tau_max) = breaks(&types.params[bd.kind as usize], &bd.section, loads).expect("failing");
+        log.0.push(BrokenBond {
+            time: clock.time + solver.dt,
+            particles: (bd.i, bd.j),
+            kind: types.names[bd.kind as usize].clone(),
+            position: 0.5 * (x[bd.i as usize].0 + x[bd.j as usize].0),
+            sigma_max,
+            tau_max,
+            criterion,
+        });
+        commands.entity(entity[b]).despawn();
+    }
+}
+
+/// Parallel-bond forces; on when the scene has bonds.
+pub struct BondPlugin;
+
+impl Plugin for BondPlugin {
+    fn name(&self) -> &'static str {
+        "bond"
+    }
+    fn wanted(&self, scene: &Scene) -> Option<String> {
+        let explicit = scene.explicit_bond_count();
+        (explicit > 0 || !scene.auto_bonds.is_empty())
+            .then(|| format!("{explicit} generated bonds, {} auto-bonding rules", scene.auto_bonds.len()))
+    }
+    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.insert_resource(scene.bond_types.types.clone());
+        world.init_resource::<BondTopology>();
+        if !scene.auto_bonds.is_empty() {
+            world.insert_resource(formation::PendingAutoBonds { rules: scene.auto_bonds.clone(), types: scene.bond_types.clone() });
+            let pending = |p: Res<formation::PendingAutoBonds>| !p.rules.is_empty();
+            schedule.add_systems(formation::form_auto_bonds.run_if(pending).in_set(StepSet::Spawn).after(crate::spawn::spawn_due));
+        }
+        schedule.add_systems(update_bonds.in_set(StepSet::Bond));
+        schedule.add_systems(apply_bond_forces.in_set(StepSet::PostForce));
+        Ok(())
+    }
+}
+
+/// Bond failure; on when some bond type has a finite strength.
+pub struct BreakagePlugin;
+
+impl Plugin for BreakagePlugin {
+    fn name(&self) -> &'static str {
+        "breakage"
+    }
+    fn wanted(&self, scene: &Scene) -> Option<String> {
+        BondPlugin.wanted(scene)?;
+        let breakable = scene.bond_types.types.params.iter().any(|p| p.sigma_c.is_finite() || p.tau_c.is_finite());
+        breakable.then(|| "σ_max ≥ σ_c or τ_max ≥ τ_c removes a bond".to_owned())
+    }
+    fn build(&self, _scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.init_resource::<BrokenBonds>();
+        schedule.add_systems(break_bonds.in_set(StepSet::Breakage));
+        Ok(())
+    }
+}

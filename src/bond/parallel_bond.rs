@@ -1,0 +1,255 @@
+//! The parallel bond of Potyondy & Cundall (2004) in EDEM's incremental form
+//! (PHYSICS.md §2). Plain functions on plain data.
+//!
+//! Conventions: n is the unit vector from particle i to particle j; `f_n` is the normal
+//! force, compression positive; `f_t`, `m_n` (twist, about n) and `m_t` (bending) act on j,
+//! and i receives the opposite. Stored vectors are carried with the bond: each step they are
+//! rotated by the rotation that takes the old normal to the new one, then by the pair's mean
+//! spin about the normal, so a rigid rotation of the pair changes no force.
+
+use glam::DVec3;
+
+/// Stiffness and strength of a bond type.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BondParams {
+    /// Normal stiffness per unit area S_n, N/m³.
+    pub s_n: f64,
+    /// Shear stiffness per unit area S_t, N/m³.
+    pub s_t: f64,
+    /// Critical normal (tensile) stress σ_c, Pa.
+    pub sigma_c: f64,
+    /// Critical shear stress τ_c, Pa.
+    pub tau_c: f64,
+}
+
+/// Section properties of a bond of radius R_B: A = π R_B², J = π R_B⁴ / 2, I = J / 2.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Section {
+    /// Bond radius R_B, m.
+    pub radius: f64,
+    /// Area A, m².
+    pub area: f64,
+    /// Bending second moment I, m⁴.
+    pub i: f64,
+    /// Polar moment J, m⁴.
+    pub j: f64,
+}
+
+impl Section {
+    /// The section of a bond of radius `radius`.
+    pub fn of_radius(radius: f64) -> Self {
+        let j = 0.5 * std::f64::consts::PI * radius.powi(4);
+        Self { radius, area: std::f64::consts::PI * radius * radius, i: 0.5 * j, j }
+    }
+}
+
+/// Forces and moments stored in a bond.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BondLoads {
+    /// Normal force, compression positive, N.
+    pub f_n: f64,
+    /// Shear force on j, N.
+    pub f_t: DVec3,
+    /// Twisting moment on j about n, N·m.
+    pub m_n: f64,
+    /// Bending moment on j, N·m.
+    pub m_t: DVec3,
+    /// Bond normal at the last update.
+    pub normal: DVec3,
+}
+
+/// Kinematics of the two bonded particles.
+#[derive(Clone, Copy, Debug)]
+pub struct BondKinematics {
+    /// Centre of i, m.
+    pub x_i: DVec3,
+    /// Centre of j, m.
+    pub x_j: DVec3,
+    /// Velocity of i, m/s.
+    pub v_i: DVec3,
+    /// Velocity of j, m/s.
+    pub v_j: DVec3,
+    /// Angular velocity of i, rad/s.
+    pub w_i: DVec3,
+    /// Angular velocity of j, rad/s.
+    pub w_j: DVec3,
+}
+
+/// Force and torques a bond exerts this step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BondAction {
+    /// Force on j, N (i receives −force).
+    pub force_on_j: DVec3,
+    /// Torque on i, N·m.
+    pub torque_on_i: DVec3,
+    /// Torque on j, N·m.
+    pub torque_on_j: DVec3,
+}
+
+/// Rotates `a` by the smallest rotation taking unit `from` to unit `to` (Rodrigues' formula
+/// without normalising the axis; exact for any angle below π).
+#[inline]
+pub fn rotate_between(a: DVec3, from: DVec3, to: DVec3) -> DVec3 {
+    let k = from.cross(to);
+    let c = from.dot(to);
+    if c <= -1.0 + 1e-12 {
+        return -a;
+    }
+    a * c + k.cross(a) + k * (k.dot(a) / (1.0 + c))
+}
+
+/// One incremental update of the stored loads (PHYSICS.md §2):
+/// δF_n = −v_n S_n A δt, δF_t = −v_t S_t A δt, δM_n = −ω_n S_t J δt, δM_t = −ω_t S_n I δt,
+/// with the relative velocity taken at the bond centre. Returns what the bond exerts.
+pub fn update_parallel_bond(p: &BondParams, s: &Section, loads: &mut BondLoads, k: &BondKinematics, dt: f64) -> BondAction {
+    let d = k.x_j - k.x_i;
+    let length = d.length();
+    let n = d / length;
+    let old = if loads.normal == DVec3::ZERO { n } else { loads.normal };
+
+    // Carry the stored vectors with the bond: tilt of the normal, then spin about it.
+    let spin = 0.5 * (k.w_i + k.w_j).dot(n) * dt;
+    let (sin, cos) = spin.sin_cos();
+    let carry = |v: DVec3| {
+        let v = rotate_between(v, old, n);
+        let v = v * cos + n.cross(v) * sin;
+        v - v.dot(n) * n
+    };
+    loads.f_t = carry(loads.f_t);
+    loads.m_t = carry(loads.m_t);
+    loads.normal = n;
+
+    // Relative motion of j with respect to i at the bond centre.
+    let half = 0.5 * length;
+    let v_rel = k.v_j - k.v_i - half * (k.w_j + k.w_i).cross(n);
+    let v_n = v_rel.dot(n);
+    let v_t = v_rel - v_n * n;
+    let w_rel = k.w_j - k.w_i;
+    let w_n = w_rel.dot(n);
+    let w_t = w_rel - w_n * n;
+
+    loads.f_n -= v_n * p.s_n * s.area * dt;
+    loads.f_t -= v_t * p.s_t * s.area * dt;
+    loads.m_n -= w_n * p.s_t * s.j * dt;
+    loads.m_t -= w_t * p.s_n * s.i * dt;
+
+    let force_on_j = loads.f_n * n + loads.f_t;
+    let moment_on_j = loads.m_n * n + loads.m_t;
+    // The shear force acts at the bond centre: arms −half n (from j) and +half n (from i).
+    let lever = half * n.cross(loads.f_t);
+    BondAction { force_on_j, torque_on_i: -moment_on_j - lever, torque_on_j: moment_on_j - lever }
+}
+
+/// Which criterion broke a bond.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BreakCriterion {
+    /// σ_max ≥ σ_c.
+    Tension,
+    /// τ_max ≥ τ_c.
+    Shear,
+}
+
+/// σ_max = −F_n/A + |M_t| R_B / I (tension positive) and τ_max = |F_t|/A + |M_n| R_B / J, Pa.
+/// Compression (F_n > 0) lowers σ_max, so a compressed bond never breaks in tension.
+pub fn bond_stresses(s: &Section, loads: &BondLoads) -> (f64, f64) {
+    let sigma = -loads.f_n / s.area + loads.m_t.length() * s.radius / s.i;
+    let tau = loads.f_t.length() / s.area + loads.m_n.abs() * s.radius / s.j;
+    (sigma, tau)
+}
+
+/// The criterion a bond fails by, if any.
+pub fn breaks(p: &BondParams, s: &Section, loads: &BondLoads) -> Option<(BreakCriterion, f64, f64)> {
+    let (sigma, tau) = bond_stresses(s, loads);
+    if sigma >= p.sigma_c {
+        Some((BreakCriterion::Tension, sigma, tau))
+    } else if tau >= p.tau_c {
+        Some((BreakCriterion::Shear, sigma, tau))
+    } else {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const P: BondParams = BondParams { s_n: 8e10, s_t: 5e10, sigma_c: 3e11, tau_c: 1e11 };
+    const R: f64 = 0.02;
+    const DT: f64 = 1e-6;
+
+    fn at_rest(x_j: DVec3) -> BondKinematics {
+        BondKinematics { x_i: DVec3::ZERO, x_j, v_i: DVec3::ZERO, v_j: DVec3::ZERO, w_i: DVec3::ZERO, w_j: DVec3::ZERO }
+    }
+
+    /// Applies a small relative motion of j (velocity v, spin w) for one step from rest.
+    fn one_step(v: DVec3, w: DVec3) -> (BondLoads, BondAction) {
+        let s = Section::of_radius(R);
+        let mut loads = BondLoads::default();
+        let mut k = at_rest(DVec3::new(2.0 * R, 0.0, 0.0));
+        k.v_j = v;
+        k.w_j = w;
+        let a = update_parallel_bond(&P, &s, &mut loads, &k, DT);
+        (loads, a)
+    }
+
+    #[test]
+    fn axial_shear_bending_and_twist_stiffness() {
+        let s = Section::of_radius(R);
+        let u = 1e-9; // displacement or rotation in one step
+        // Axial: pulling j along +x by u gives a tension S_n A u pulling j back.
+        let (_, a) = one_step(DVec3::new(u / DT, 0.0, 0.0), DVec3::ZERO);
+        assert!((a.force_on_j.x + P.s_n * s.area * u).abs() < 1e-12 * P.s_n * s.area * u);
+        // Shear: moving j along +y by u gives −S_t A u on j.
+        let (_, a) = one_step(DVec3::new(0.0, u / DT, 0.0), DVec3::ZERO);
+        assert!((a.force_on_j.y + P.s_t * s.area * u).abs() < 1e-9 * P.s_t * s.area * u);
+        // Bending: turning j about z by u (with its centre held) gives −S_n I u; twist −S_t J u.
+        let (loads, _) = one_step(DVec3::ZERO, DVec3::new(0.0, 0.0, u / DT));
+        assert!((loads.m_t.z + P.s_n * s.i * u).abs() < 1e-9 * P.s_n * s.i * u);
+        let (loads, _) = one_step(DVec3::ZERO, DVec3::new(u / DT, 0.0, 0.0));
+        assert!((loads.m_n + P.s_t * s.j * u).abs() < 1e-9 * P.s_t * s.j * u);
+        assert_eq!(s.i, 0.5 * s.j);
+    }
+
+    #[test]
+    fn rigid_rotation_carries_a_stored_shear_force() {
+        // Load the bond in shear, then turn the pair rigidly by 90° about each axis in many
+        // small steps: the shear force must turn with it and keep its magnitude.
+        let s = Section::of_radius(R);
+        for axis in [DVec3::X, DVec3::Y, DVec3::Z, DVec3::new(1.0, 2.0, -0.5).normalize()] {
+            let mut loads = BondLoads::default();
+            let x_j0 = DVec3::new(2.0 * R, 0.0, 0.0);
+            let mut k = at_rest(x_j0);
+            k.v_j = DVec3::new(0.0, 1e-3, 0.0) / DT;
+            update_parallel_bond(&P, &s, &mut loads, &k, DT);
+            let f0 = loads;
+            let steps = 20_000;
+            let omega = std::f64::consts::FRAC_PI_2 / (steps as f64 * DT);
+            for step in 1..=steps {
+                let rot = glam::DQuat::from_axis_angle(axis, omega * DT * step as f64);
+                let x_j = rot * x_j0;
+                k = BondKinematics { x_i: DVec3::ZERO, x_j, v_i: DVec3::ZERO, v_j: (omega * axis).cross(x_j), w_i: omega * axis, w_j: omega * axis };
+                update_parallel_bond(&P, &s, &mut loads, &k, DT);
+            }
+            let rot = glam::DQuat::from_axis_angle(axis, std::f64::consts::FRAC_PI_2);
+            let expected_ft = rot * f0.f_t;
+            assert!((loads.f_t - expected_ft).length() < 1e-6 * f0.f_t.length(), "axis {axis}: {:?} vs {:?}", loads.f_t, expected_ft);
+            assert!(loads.f_n.abs() < 1e-6 * f0.f_t.length(), "axis {axis}: rigid rotation made a normal force {}", loads.f_n);
+            assert!(loads.m_t.length() < 1e-9 && loads.m_n.abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn compression_never_breaks_in_tension() {
+        let s = Section::of_radius(R);
+        // Heavy compression plus the largest bending the criterion allows with no axial load.
+        let m_limit = P.sigma_c * s.i / s.radius;
+        for scale in [0.0, 0.5, 0.999] {
+            let loads = BondLoads { f_n: 1e12, m_t: DVec3::new(0.0, scale * m_limit, 0.0), ..Default::default() };
+            assert_eq!(breaks(&P, &s, &loads), None);
+        }
+        let tension = BondLoads { f_n: -P.sigma_c * s.area, ..Default::default() };
+        assert_eq!(breaks(&P, &s, &tension).map(|b| b.0), Some(BreakCriterion::Tension));
+        let shear = BondLoads { f_t: DVec3::new(0.0, 0.0, P.tau_c * s.area), ..Default::default() };
+        assert_eq!(breaks(&P, &s, &shear).map(|b| b.0), Some(BreakCriterion::Shear));
+    }
+}
