@@ -128,9 +128,14 @@ impl Scene {
                 }
                 None => 0,
             };
-            match particle_materials.iter_mut().find(|(m, _)| *m == material) {
-                Some((_, count)) => *count += placed.len(),
-                None => particle_materials.push((material, placed.len())),
+            // Per material: how many particles, and how many of them move under forces.
+            let free = if generator.motion == crate::components::Motion::Free { placed.len() } else { 0 };
+            match particle_materials.iter_mut().find(|(m, _, _)| *m == material) {
+                Some((_, count, free_count)) => {
+                    *count += placed.len();
+                    *free_count += free;
+                }
+                None => particle_materials.push((material, placed.len(), free)),
             }
             let particles: Vec<ParticleBundle> = placed
                 .iter()
@@ -203,10 +208,15 @@ impl Scene {
             props[a * n + b] = Some(p);
             props[b * n + a] = Some(p);
         }
-        let particle_pairs = particle_materials.iter().flat_map(|&(a, na)| {
-            particle_materials.iter().filter(move |&&(b, _)| b != a || na > 1).map(move |&(b, _)| (a, b))
+        // A pair can touch unless both sides are immovable (fixed or driven: no force acts).
+        let particle_pairs = particle_materials.iter().flat_map(|&(a, na, fa)| {
+            particle_materials
+                .iter()
+                .filter(move |&&(b, _, fb)| (b != a || na > 1) && (fa > 0 || fb > 0))
+                .map(move |&(b, _, _)| (a, b))
         });
-        let wall_pairs = particle_materials.iter().flat_map(|&(a, _)| wall_materials.iter().map(move |&b| (a, b)));
+        let wall_pairs =
+            particle_materials.iter().filter(|m| m.2 > 0).flat_map(|&(a, _, _)| wall_materials.iter().map(move |&b| (a, b)));
         for (a, b) in particle_pairs.chain(wall_pairs) {
             {
                 if props[a as usize * n + b as usize].is_none() {
