@@ -3,6 +3,7 @@
 
 pub mod energy;
 
+use crate::bond::{BondState, BondTypes, BrokenBonds};
 use crate::components::*;
 use crate::contact::PairContacts;
 use crate::plugin::Plugin;
@@ -49,21 +50,57 @@ pub fn global_sample(world: &mut World) -> GlobalSample {
     GlobalSample { time, kinetic_translational, kinetic_rotational, contacts, wall_contacts }
 }
 
+/// Bond count, broken bonds and the largest tension −F_n over all bonds (N), if any bonds.
+pub fn bond_sample(world: &mut World) -> Option<(usize, usize, f64)> {
+    world.get_resource::<BondTypes>()?;
+    let broken = world.get_resource::<BrokenBonds>().map_or(0, |b| b.0.len());
+    let mut q = world.query::<&BondState>();
+    let (count, tension) = q.iter(world).fold((0, 0.0f64), |(n, t), s| (n + 1, t.max(-s.loads.f_n)));
+    Some((count, broken, tension))
+}
+
+/// Distance between the centroids of two particle groups, m.
+pub fn group_span(world: &mut World, groups: (u16, u16)) -> f64 {
+    let mut q = world.query_filtered::<(&GroupIndex, &Position), With<Particle>>();
+    let mut sums = [(glam::DVec3::ZERO, 0usize); 2];
+    for (g, x) in q.iter(world) {
+        for (k, target) in [groups.0, groups.1].into_iter().enumerate() {
+            if g.0 == target {
+                sums[k].0 += x.0;
+                sums[k].1 += 1;
+            }
+        }
+    }
+    let centroid = |k: usize| sums[k].0 / sums[k].1.max(1) as f64;
+    centroid(0).distance(centroid(1))
+}
+
 /// An open CSV series and its sampling interval.
 #[derive(Resource)]
 pub struct CsvSeries {
     writer: std::io::BufWriter<std::fs::File>,
     interval_steps: u64,
+    bonds: bool,
+    span: Option<(u16, u16)>,
 }
 
 /// Writes a row when the sampling interval has elapsed.
 pub fn write_csv_series(world: &mut World) {
     let step = world.resource::<Clock>().step;
-    let due = world.resource::<CsvSeries>().interval_steps;
+    let (due, bonds, span) = {
+        let csv = world.resource::<CsvSeries>();
+        (csv.interval_steps, csv.bonds, csv.span)
+    };
     if step % due != 0 {
         return;
     }
-    let row = global_sample(world).csv_row();
+    let mut row = global_sample(world).csv_row();
+    if bonds && let Some((count, broken, tension)) = bond_sample(world) {
+        row += &format!(",{count},{broken},{tension:.9e}");
+    }
+    if let Some(groups) = span {
+        row += &format!(",{:.9e}", group_span(world, groups));
+    }
     let mut csv = world.resource_mut::<CsvSeries>();
     writeln!(csv.writer, "{row}").expect("cannot write the CSV series");
 }
@@ -77,19 +114,36 @@ impl Plugin for CsvSeriesPlugin {
     }
     fn wanted(&self, scene: &Scene) -> Option<String> {
         scene.scenario.outputs.iter().find_map(|o| match o {
-            OutputSpec::Csv { file, interval } => Some(format!("{file} every {interval} s")),
+            OutputSpec::Csv { file, interval, .. } => Some(format!("{file} every {interval} s")),
         })
     }
     fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        let Some(OutputSpec::Csv { file, interval }) = scene.scenario.outputs.first() else { return Ok(()) };
+        let Some(OutputSpec::Csv { file, interval, span }) = scene.scenario.outputs.first() else { return Ok(()) };
+        let group = |name: &str| {
+            scene.groups.iter().position(|g| g == name).map(|g| g as u16).ok_or_else(|| {
+                format!("the CSV span names the group \"{name}\", but no generator has that name (groups: {:?})", scene.groups)
+            })
+        };
+        let span = match span {
+            Some((a, b)) => Some((group(a)?, group(b)?)),
+            None => None,
+        };
+        let bonds = crate::bond::BondPlugin.wanted(scene).is_some();
         let dt = world.resource::<SolverParams>().dt;
         let path = scene.out_dir.join(file);
         let fail = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
         std::fs::create_dir_all(&scene.out_dir).map_err(fail)?;
         let mut writer = std::io::BufWriter::new(std::fs::File::create(&path).map_err(fail)?);
-        writeln!(writer, "{}", GlobalSample::HEADER).map_err(fail)?;
+        let mut header = GlobalSample::HEADER.to_owned();
+        if bonds {
+            header += ",bonds,broken_bonds,max_bond_tension_N";
+        }
+        if span.is_some() {
+            header += ",span_m";
+        }
+        writeln!(writer, "{header}").map_err(fail)?;
         let interval_steps = ((interval / dt).round() as u64).max(1);
-        world.insert_resource(CsvSeries { writer, interval_steps });
+        world.insert_resource(CsvSeries { writer, interval_steps, bonds, span });
         schedule.add_systems(write_csv_series.in_set(StepSet::Diagnostics));
         Ok(())
     }

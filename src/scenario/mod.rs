@@ -329,13 +329,18 @@ pub enum WallShapeSpec {
 /// Outputs of a run.
 #[derive(Clone, Debug, Deserialize)]
 pub enum OutputSpec {
-    /// CSV of global series (time, kinetic energies, contact count).
+    /// CSV of global series: time, kinetic energies, contact counts and, with bonds, the
+    /// bond count, broken bonds and the largest bond tension.
     Csv {
         /// File name inside the run folder.
         file: String,
         /// Sampling interval of simulated time, s.
         #[serde(deserialize_with = "positive")]
         interval: f64,
+        /// Also write the distance between the centroids of two named groups, m (e.g. the
+        /// two clamps of a tension test).
+        #[serde(default)]
+        span: Option<(String, String)>,
     },
 }
 
