@@ -8,6 +8,7 @@
 
 pub mod bond;
 pub mod broad_phase;
+pub mod calibrate;
 pub mod components;
 pub mod contact;
 pub mod diagnostics;

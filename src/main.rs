@@ -35,12 +35,47 @@ enum Command {
         /// Scenario file (RON).
         scenario: PathBuf,
     },
+    /// Parallel-bond parameters from a cable's properties, verified by the tension test.
+    Calibrate {
+        /// Cable diameter, m.
+        #[arg(long)]
+        diameter: f64,
+        /// Young's modulus of the cable, Pa.
+        #[arg(long)]
+        youngs_modulus: f64,
+        /// Break force, N.
+        #[arg(long)]
+        break_force: f64,
+        /// Poisson ratio of the cable.
+        #[arg(long, default_value_t = 0.3)]
+        poisson: f64,
+        /// Sphere radius of the model (= bond radius), m.
+        #[arg(long)]
+        sphere_radius: f64,
+        /// Bond shear strength over tensile strength.
+        #[arg(long, default_value_t = 1.0)]
+        shear_ratio: f64,
+        /// Also write the tension-test scenario with these bonds to this file.
+        #[arg(long)]
+        write: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let path = match &cli.command {
         Command::Run { scenario, .. } | Command::Check { scenario } => scenario.clone(),
+        Command::Calibrate { diameter, youngs_modulus, break_force, poisson, sphere_radius, shear_ratio, write } => {
+            let targets = flexdem::calibrate::CableTargets {
+                diameter: *diameter,
+                youngs_modulus: *youngs_modulus,
+                break_force: *break_force,
+                poisson: *poisson,
+                sphere_radius: *sphere_radius,
+                shear_ratio: *shear_ratio,
+            };
+            return calibrate(&targets, write.as_deref());
+        }
     };
     let mut scene = match Scene::load(&path) {
         Ok(scene) => scene,
@@ -51,6 +86,7 @@ fn main() -> ExitCode {
     };
     match cli.command {
         Command::Check { .. } => check(&scene),
+        Command::Calibrate { .. } => unreachable!("handled above"),
         Command::Run { out, threads, steps, .. } => {
             if let Some(out) = out {
                 scene.out_dir = out;
@@ -148,4 +184,46 @@ fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
         n * clock.step as f64 / wall
     );
     ExitCode::SUCCESS
+}
+
+fn calibrate(t: &flexdem::calibrate::CableTargets, write: Option<&std::path::Path>) -> ExitCode {
+    use flexdem::calibrate::*;
+    if [t.diameter, t.youngs_modulus, t.break_force, t.sphere_radius, t.shear_ratio].iter().any(|v| !(*v > 0.0 && v.is_finite()))
+        || !(t.poisson > -1.0 && t.poisson < 0.5)
+    {
+        eprintln!("error: diameter, modulus, break force, sphere radius and shear ratio must be positive, −1 < ν < 0.5");
+        return ExitCode::from(2);
+    }
+    let b = calibrate(t);
+    println!("bond radius R_B  {:.4e} m", b.bond_radius);
+    println!("S_n              {:.4e} N/m³   (S_n A_B 2r = E A)", b.s_n);
+    println!("S_t              {:.4e} N/m³   (S_n G/E)", b.s_t);
+    println!("sigma_c          {:.4e} Pa     (F_b / A_B)", b.sigma_c);
+    println!("tau_c            {:.4e} Pa", b.tau_c);
+    let text = tension_test_scenario(t, &b, "cable_tension_calibrated");
+    if let Some(path) = write {
+        if let Err(e) = std::fs::write(path, &text) {
+            eprintln!("error: cannot write {}: {e}", path.display());
+            return ExitCode::from(2);
+        }
+        println!("tension test written to {}", path.display());
+    }
+    println!("\nverifying with the tension test (1 m, clamps 5x stiffer, 1 m/s) ...");
+    match run_tension_test(&text) {
+        Ok(r) => {
+            let strain_target = t.break_force / (t.youngs_modulus * std::f64::consts::PI * t.diameter.powi(2) / 4.0);
+            match r.time {
+                Some(time) => println!(
+                    "broke at t = {time:.4} s: force {:.4e} N (target {:.4e}), cable strain {:.4} (target F_b/EA = {strain_target:.4}), clamp elongation {:.4} m",
+                    r.force_at_break, t.break_force, r.strain, r.elongation
+                ),
+                None => println!("did not break within the test duration"),
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(3)
+        }
+    }
 }
