@@ -4,7 +4,7 @@ use crate::components::*;
 use crate::plugin::all_plugins;
 use crate::scenario::Scene;
 use crate::schedule::new_step_schedule;
-use crate::solver::{Blowup, BlowupReport, Clock, SolverParams};
+use crate::solver::{Blowup, BlowupReason, BlowupReport, Clock, SolverParams};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use std::fmt;
@@ -19,12 +19,20 @@ pub enum RunError {
 impl fmt::Display for RunError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            RunError::NonFinite(r) => write!(
-                f,
-                "the state of particle {} became non-finite at step {} (t = {:.6e} s): position {:?}, velocity {:?}. \
-                 The run is unstable: a time step above the stability limit (see `flexdem check`) or particles starting on top of each other",
-                r.particle, r.step, r.time, r.position.to_array(), r.velocity.to_array()
-            ),
+            RunError::NonFinite(r) => {
+                let what = match r.reason {
+                    BlowupReason::NonFinite => "became non-finite".to_owned(),
+                    BlowupReason::TooFast { distance, radius } => {
+                        format!("moved {distance:.3e} m in one step, more than its radius {radius:.3e} m,")
+                    }
+                };
+                write!(
+                    f,
+                    "the state of particle {} {what} at step {} (t = {:.6e} s): position {:?}, velocity {:?}. \
+                     The run is unstable: a time step above the stability limit (see `flexdem check`) or particles starting on top of each other",
+                    r.particle, r.step, r.time, r.position.to_array(), r.velocity.to_array()
+                )
+            }
         }
     }
 }

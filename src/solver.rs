@@ -24,13 +24,15 @@ pub struct Clock {
     pub time: f64,
 }
 
-/// Set when a particle state became non-finite; the run stops at once.
+/// Set when a particle's state shows the run is unstable; the run stops at once.
 #[derive(Resource, Clone, Debug, Default)]
 pub struct Blowup(pub Option<BlowupReport>);
 
-/// Where and when the state became non-finite.
+/// Where and when the run became unstable.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BlowupReport {
+    /// What was seen.
+    pub reason: BlowupReason,
     /// Stable id of the first offending particle.
     pub particle: u32,
     /// Step at which it was detected.
@@ -41,4 +43,19 @@ pub struct BlowupReport {
     pub position: DVec3,
     /// Velocity.
     pub velocity: DVec3,
+}
+
+/// What the stability watchdog saw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BlowupReason {
+    /// A position, velocity or angular velocity is NaN or infinite.
+    NonFinite,
+    /// The particle moved more than its own radius in one step: contacts and bonds are no
+    /// longer resolved, energy is being created.
+    TooFast {
+        /// Distance moved in the step, m.
+        distance: f64,
+        /// The particle's radius, m.
+        radius: f64,
+    },
 }

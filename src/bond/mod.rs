@@ -22,6 +22,7 @@ use crate::schedule::StepSet;
 use crate::solver::{Clock, SolverParams};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
+pub use parallel_bond::elastic_energy;
 use parallel_bond::{breaks, update_parallel_bond, BondKinematics};
 use rayon::prelude::*;
 

@@ -140,6 +140,15 @@ pub fn update_parallel_bond(p: &BondParams, s: &Section, loads: &mut BondLoads, 
     BondAction { force_on_j, torque_on_i: -moment_on_j - lever, torque_on_j: moment_on_j - lever }
 }
 
+/// Elastic energy stored in a bond, J: F_n²/(2 S_n A) + |F_t|²/(2 S_t A) + M_n²/(2 S_t J)
+/// + |M_t|²/(2 S_n I) (each load over its spring).
+pub fn elastic_energy(p: &BondParams, s: &Section, loads: &BondLoads) -> f64 {
+    0.5 * (loads.f_n * loads.f_n / (p.s_n * s.area)
+        + loads.f_t.length_squared() / (p.s_t * s.area)
+        + loads.m_n * loads.m_n / (p.s_t * s.j)
+        + loads.m_t.length_squared() / (p.s_n * s.i))
+}
+
 /// Which criterion broke a bond.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BreakCriterion {

@@ -10,7 +10,7 @@ use crate::particles::{single_table, CHUNK};
 use crate::plugin::Plugin;
 use crate::scenario::Scene;
 use crate::schedule::StepSet;
-use crate::solver::{Blowup, BlowupReport, Clock, SolverParams};
+use crate::solver::{Blowup, BlowupReason, BlowupReport, Clock, SolverParams};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -64,7 +64,8 @@ pub fn kick_and_drift(solver: Res<SolverParams>, mut particles: KickQuery) {
                         x.0 += v.0 * dt;
                     }
                     Motion::Driven => x.0 += v.0 * dt,
-                    Motion::Fixed => {}
+                    // A fixed particle has no velocity, whatever was written into it.
+                    Motion::Fixed => (v.0, w.0) = (DVec3::ZERO, DVec3::ZERO),
                 }
                 f.0 = DVec3::ZERO;
                 t.0 = DVec3::ZERO;
@@ -85,44 +86,51 @@ type FinalKickQuery<'w, 's> = Query<
         &'static MomentOfInertia,
         &'static Motion,
         &'static ParticleId,
+        &'static Radius,
     ),
     With<Particle>,
 >;
 
-/// Second half-kick; records the first particle whose state is no longer finite.
+/// Second half-kick and the stability watchdog: records the first particle whose state is
+/// non-finite or which moved more than its own radius in one step (an explicit DEM step is
+/// only meaningful while |v| Δt is a small fraction of a radius).
 pub fn final_kick(solver: Res<SolverParams>, clock: Res<Clock>, mut blowup: ResMut<Blowup>, mut particles: FinalKickQuery) {
-    let Some((x, mut v, mut w, f, t, m, inertia, motion, id)) =
+    let Some((x, mut v, mut w, f, t, m, inertia, motion, id, radius)) =
         single_table(particles.contiguous_iter_mut().expect("dense particle table"))
     else {
         return;
     };
     let (dt, g) = (solver.dt, solver.gravity);
+    let unstable = |v: DVec3, w: DVec3, r: f64, motion: Motion| {
+        !(v.is_finite() && w.is_finite()) || (motion == Motion::Free && v.length_squared() * dt * dt > r * r)
+    };
     let bad = (v.bypass_change_detection().par_chunks_mut(CHUNK), w.bypass_change_detection().par_chunks_mut(CHUNK))
         .into_par_iter()
         .enumerate()
         .filter_map(|(c, (vs, ws))| {
             let rows = c * CHUNK..c * CHUNK + vs.len();
-            let (f, t, m, inertia, motion) = (&f[rows.clone()], &t[rows.clone()], &m[rows.clone()], &inertia[rows.clone()], &motion[rows]);
-            let mut finite = true;
+            let (f, t, m, inertia, motion, radius) =
+                (&f[rows.clone()], &t[rows.clone()], &m[rows.clone()], &inertia[rows.clone()], &motion[rows.clone()], &radius[rows]);
+            let mut any = false;
             for (k, (v, w)) in vs.iter_mut().zip(ws.iter_mut()).enumerate() {
                 if motion[k] == Motion::Free {
                     (v.0, w.0) = half_kick(v.0, w.0, f[k].0, t[k].0, m[k].0, inertia[k].0, g, 0.5 * dt);
                 }
                 // x is finite while v was at the previous step, so checking v and ω suffices.
-                finite &= v.0.is_finite() & w.0.is_finite();
+                any |= unstable(v.0, w.0, radius[k].0, motion[k]);
             }
-            let first_bad = || vs.iter().zip(ws.iter()).position(|(v, w)| !(v.0.is_finite() && w.0.is_finite()));
-            if finite { None } else { first_bad().map(|k| c * CHUNK + k) }
+            let first = || (0..vs.len()).find(|&k| unstable(vs[k].0, ws[k].0, radius[k].0, motion[k]));
+            if any { first().map(|k| c * CHUNK + k) } else { None }
         })
         .min();
     if let Some(k) = bad {
-        blowup.0 = Some(BlowupReport {
-            particle: id[k].0,
-            step: clock.step + 1,
-            time: clock.time + dt,
-            position: x[k].0,
-            velocity: v.bypass_change_detection()[k].0,
-        });
+        let velocity = v.bypass_change_detection()[k].0;
+        let reason = if velocity.is_finite() && w.bypass_change_detection()[k].0.is_finite() {
+            BlowupReason::TooFast { distance: velocity.length() * dt, radius: radius[k].0 }
+        } else {
+            BlowupReason::NonFinite
+        };
+        blowup.0 = Some(BlowupReport { reason, particle: id[k].0, step: clock.step + 1, time: clock.time + dt, position: x[k].0, velocity });
     }
 }
 

@@ -240,21 +240,16 @@ impl Scene {
                     .with_hint("give the step as Fixed(seconds)"));
             }
         };
-        if dt > rayleigh_dt && !solver.allow_unstable_dt {
+        let (limit, which, particle) =
+            if bond_dt.0 < rayleigh_dt { (bond_dt.0, "bond stiffness", Some(bond_dt.1)) } else { (rayleigh_dt, "Rayleigh", None) };
+        if dt > limit && !solver.allow_unstable_dt {
+            let set_by = particle.map(|p| format!(" (set by particle {p})")).unwrap_or_default();
             return Err(src
-                .error_at("dt", format!("the time step {dt:.4e} s is above the Rayleigh limit {rayleigh_dt:.4e} s: the run would be unstable"))
+                .error_at("dt", format!("the time step {dt:.4e} s is above the {which} limit {limit:.4e} s{set_by}: the run would be unstable"))
                 .with_hint(format!(
-                    "use dt: RayleighFraction(0.2) (= {:.3e} s) or smaller; set allow_unstable_dt: true only to test instability",
-                    0.2 * rayleigh_dt
+                    "use dt: Fixed({:.2e}) (20 % of the limit) or smaller; set allow_unstable_dt: true only to test instability",
+                    0.2 * limit
                 )));
-        }
-        if dt > bond_dt.0 && !solver.allow_unstable_dt {
-            return Err(src
-                .error_at("dt", format!(
-                    "the time step {dt:.4e} s is above the bond stiffness limit {:.4e} s (set by particle {}): the run would be unstable",
-                    bond_dt.0, bond_dt.1
-                ))
-                .with_hint(format!("use dt: Fixed({:.2e}) or smaller; set allow_unstable_dt: true only to test instability", 0.5 * bond_dt.0)));
         }
         let r_min = batches.iter().flat_map(|b| &b.particles).map(|p| p.radius.0).fold(f64::INFINITY, f64::min);
         let skin = solver.skin.unwrap_or(if r_min.is_finite() { 0.4 * r_min } else { 0.01 });
