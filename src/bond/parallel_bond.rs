@@ -86,16 +86,50 @@ pub struct BondAction {
     pub torque_on_j: DVec3,
 }
 
-/// Rotates `a` by the smallest rotation taking unit `from` to unit `to` (Rodrigues' formula
-/// without normalising the axis; exact for any angle below π).
+/// The smallest rotation taking unit `from` to unit `to` (Rodrigues' formula without
+/// normalising the axis; exact for any angle below π).
+#[derive(Clone, Copy, Debug)]
+pub struct Tilt {
+    k: DVec3,
+    c: f64,
+    inv_one_plus_c: f64,
+}
+
+impl Tilt {
+    /// The rotation from `from` to `to`.
+    #[inline]
+    pub fn new(from: DVec3, to: DVec3) -> Self {
+        let c = from.dot(to);
+        Self { k: from.cross(to), c, inv_one_plus_c: if c > -1.0 + 1e-12 { 1.0 / (1.0 + c) } else { 0.0 } }
+    }
+
+    /// Applies the rotation to `a`.
+    #[inline]
+    pub fn apply(&self, a: DVec3) -> DVec3 {
+        if self.inv_one_plus_c == 0.0 {
+            return -a; // a half turn: the axis is undefined, any perpendicular one will do
+        }
+        a * self.c + self.k.cross(a) + self.k * (self.k.dot(a) * self.inv_one_plus_c)
+    }
+}
+
+/// Rotates `a` by the smallest rotation taking unit `from` to unit `to`.
 #[inline]
 pub fn rotate_between(a: DVec3, from: DVec3, to: DVec3) -> DVec3 {
-    let k = from.cross(to);
-    let c = from.dot(to);
-    if c <= -1.0 + 1e-12 {
-        return -a;
+    Tilt::new(from, to).apply(a)
+}
+
+/// sin and cos of an angle that is tiny in every sensible step (|ω Δt| ≪ 1): Taylor series
+/// to the 5th order below 1e-3 rad (error < 1e-20), the library otherwise.
+#[inline]
+fn small_angle_sin_cos(a: f64) -> (f64, f64) {
+    if a.abs() < 1e-3 {
+        let a2 = a * a;
+        // Multiplications by the reciprocals: divisions by constants are not folded.
+        (a * (1.0 - a2 * (1.0 / 6.0) * (1.0 - a2 * (1.0 / 20.0))), 1.0 - a2 * 0.5 * (1.0 - a2 * (1.0 / 12.0)))
+    } else {
+        a.sin_cos()
     }
-    a * c + k.cross(a) + k * (k.dot(a) / (1.0 + c))
 }
 
 /// One incremental update of the stored loads (PHYSICS.md §2):
@@ -104,14 +138,14 @@ pub fn rotate_between(a: DVec3, from: DVec3, to: DVec3) -> DVec3 {
 pub fn update_parallel_bond(p: &BondParams, s: &Section, loads: &mut BondLoads, k: &BondKinematics, dt: f64) -> BondAction {
     let d = k.x_j - k.x_i;
     let length = d.length();
-    let n = d / length;
+    let n = d * (1.0 / length);
     let old = if loads.normal == DVec3::ZERO { n } else { loads.normal };
 
     // Carry the stored vectors with the bond: tilt of the normal, then spin about it.
-    let spin = 0.5 * (k.w_i + k.w_j).dot(n) * dt;
-    let (sin, cos) = spin.sin_cos();
+    let tilt = Tilt::new(old, n);
+    let (sin, cos) = small_angle_sin_cos(0.5 * (k.w_i + k.w_j).dot(n) * dt);
     let carry = |v: DVec3| {
-        let v = rotate_between(v, old, n);
+        let v = tilt.apply(v);
         let v = v * cos + n.cross(v) * sin;
         v - v.dot(n) * n
     };

@@ -197,6 +197,32 @@ pub enum Layout {
         /// Bond type name.
         bond: String,
     },
+    /// A net of bonded wires: one wire every `opening` along `u` and along `v` (unit
+    /// vectors of the net's plane) across `extent`; wires share the sphere where they cross.
+    Net {
+        /// Corner of the net, m.
+        origin: DVec3,
+        /// First wire direction.
+        u: DVec3,
+        /// Second wire direction.
+        v: DVec3,
+        /// Size along u and v, m.
+        extent: (f64, f64),
+        /// Distance between parallel wires, m (a whole multiple of the spacing).
+        #[serde(deserialize_with = "positive")]
+        opening: f64,
+        /// Sphere radius, m.
+        #[serde(deserialize_with = "positive")]
+        radius: f64,
+        /// Centre spacing along a wire, m (default 2 radius).
+        #[serde(default, deserialize_with = "positive_opt")]
+        spacing: Option<f64>,
+        /// Bond type name.
+        bond: String,
+        /// Motion of the spheres on the outer rim (default: the generator's).
+        #[serde(default)]
+        rim: Option<crate::components::Motion>,
+    },
 }
 
 /// A parallel-bond type (PHYSICS.md §2).

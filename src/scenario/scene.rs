@@ -98,6 +98,7 @@ impl Scene {
             let m = &materials.materials[material as usize];
             let mut pairs: Vec<(u32, u32)> = Vec::new();
             let mut bond_kind = 0;
+            let mut rim: Option<(Vec<bool>, crate::components::Motion)> = None;
             let placed: Vec<Placed> = match &generator.layout {
                 Layout::Lattice { radius, origin, spacing, count } => generators::lattice(*radius, *origin, *spacing, *count),
                 Layout::RandomBox { radius_min, radius_max, count, min, max, seed } => {
@@ -120,6 +121,23 @@ impl Scene {
                     (placed, pairs) = generators::cable(points, *radius, spacing.unwrap_or(2.0 * radius));
                     placed
                 }
+                Layout::Net { origin, u, v, extent, opening, radius, spacing, bond, rim: rim_motion } => {
+                    let spacing = spacing.unwrap_or(2.0 * radius);
+                    let ratio = opening / spacing;
+                    if (ratio - ratio.round()).abs() > 1e-6 || ratio.round() < 1.0 {
+                        return Err(src
+                            .error_at("opening", format!("the net opening {opening} m is not a whole multiple of the sphere spacing {spacing} m"))
+                            .with_hint("choose the opening as n × spacing (spacing defaults to 2 radius)"));
+                    }
+                    if u.length() == 0.0 || v.length() == 0.0 || u.cross(*v).length() == 0.0 {
+                        return Err(src.error_at("Net", "the net directions u and v must be non-zero and not parallel"));
+                    }
+                    bond_kind = bond_types.index(bond, src)?;
+                    let (placed, bonds, on_rim) = generators::net(*origin, u.normalize(), v.normalize(), *extent, *opening, spacing, *radius);
+                    pairs = bonds;
+                    rim = rim_motion.map(|m| (on_rim, m));
+                    placed
+                }
             };
             let group = match &generator.name {
                 Some(name) => {
@@ -129,7 +147,11 @@ impl Scene {
                 None => 0,
             };
             // Per material: how many particles, and how many of them move under forces.
-            let free = if generator.motion == crate::components::Motion::Free { placed.len() } else { 0 };
+            let motion_of = |k: usize| match &rim {
+                Some((on_rim, m)) if on_rim[k] => *m,
+                _ => generator.motion,
+            };
+            let free = (0..placed.len()).filter(|&k| motion_of(k) == crate::components::Motion::Free).count();
             match particle_materials.iter_mut().find(|(m, _, _)| *m == material) {
                 Some((_, count, free_count)) => {
                     *count += placed.len();
@@ -139,12 +161,13 @@ impl Scene {
             }
             let particles: Vec<ParticleBundle> = placed
                 .iter()
-                .map(|p| {
+                .enumerate()
+                .map(|(k, p)| {
                     rayleigh_dt = rayleigh_dt.min(rayleigh_time_step(p.radius, m.density, m.shear_modulus, m.poisson));
                     let mut b = ParticleBundle::sphere(0, p.position, p.radius, m.density, material);
                     b.group = GroupIndex(group);
-                    b.motion = generator.motion;
-                    if generator.motion != crate::components::Motion::Fixed {
+                    b.motion = motion_of(k);
+                    if b.motion != crate::components::Motion::Fixed {
                         b.velocity = Velocity(generator.velocity + p.velocity);
                         b.angular_velocity = AngularVelocity(p.angular_velocity);
                     }

@@ -52,6 +52,42 @@ pub fn cable(points: &[DVec3], radius: f64, spacing: f64) -> (Vec<Placed>, Vec<(
     (out, bonds)
 }
 
+/// A net: wires along the unit directions `u` and `v` from `origin`, one every `opening`
+/// across an `extent` (lengths along u and v), each wire a chain of spheres at `spacing`
+/// that share the sphere where two wires cross. `opening` must be a whole multiple of
+/// `spacing` (checked by the caller). Returns the spheres, the bonds along the wires, and
+/// which spheres lie on the outer rim.
+pub fn net(origin: DVec3, u: DVec3, v: DVec3, extent: (f64, f64), opening: f64, spacing: f64, radius: f64) -> (Vec<Placed>, Vec<(u32, u32)>, Vec<bool>) {
+    let per_opening = (opening / spacing).round() as i64;
+    let n_u = (extent.0 / spacing).round() as i64; // sphere steps along u
+    let n_v = (extent.1 / spacing).round() as i64;
+    let mut index: FxHashMap<(i64, i64), u32> = FxHashMap::default();
+    let mut spheres = Vec::new();
+    let mut rim = Vec::new();
+    let mut node = |a: i64, b: i64, spheres: &mut Vec<Placed>, rim: &mut Vec<bool>| -> u32 {
+        *index.entry((a, b)).or_insert_with(|| {
+            spheres.push(Placed::at(origin + u * (a as f64 * spacing) + v * (b as f64 * spacing), radius));
+            rim.push(a == 0 || b == 0 || a == n_u || b == n_v);
+            (spheres.len() - 1) as u32
+        })
+    };
+    let mut bonds = Vec::new();
+    // Wires along u at b = 0, per_opening, ...; wires along v at a = 0, per_opening, ...
+    for b in (0..=n_v).step_by(per_opening as usize) {
+        for a in 0..n_u {
+            let (p, q) = (node(a, b, &mut spheres, &mut rim), node(a + 1, b, &mut spheres, &mut rim));
+            bonds.push((p, q));
+        }
+    }
+    for a in (0..=n_u).step_by(per_opening as usize) {
+        for b in 0..n_v {
+            let (p, q) = (node(a, b, &mut spheres, &mut rim), node(a, b + 1, &mut spheres, &mut rim));
+            bonds.push((p, q));
+        }
+    }
+    (spheres, bonds, rim)
+}
+
 /// SplitMix64: a tiny, well-mixed generator; the seed fully determines the packing.
 struct SplitMix64(u64);
 
@@ -128,6 +164,18 @@ mod tests {
         assert_eq!(b.len(), p.len() - 1);
         assert!((p[25].position - DVec3::new(1.0, 0.0, 0.0)).length() < 1e-12);
         assert!((p[1].position.x - 0.04).abs() < 1e-12);
+    }
+
+    #[test]
+    fn net_of_touching_spheres_is_a_grid() {
+        let (p, b, rim) = net(DVec3::ZERO, DVec3::X, DVec3::Y, (1.98, 1.98), 0.02, 0.02, 0.01);
+        assert_eq!(p.len(), 10_000);
+        assert_eq!(b.len(), 19_800);
+        assert_eq!(rim.iter().filter(|r| **r).count(), 396);
+        // A 0.3 m opening of 0.02 m spheres: 2 × 2 cells of 15 steps share their crossings.
+        let (p, b, _) = net(DVec3::ZERO, DVec3::X, DVec3::Z, (0.6, 0.6), 0.3, 0.02, 0.01);
+        assert_eq!(b.len(), 2 * 3 * 30);
+        assert_eq!(p.len(), 3 * 31 + 3 * 31 - 9);
     }
 
     #[test]
