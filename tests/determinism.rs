@@ -33,3 +33,23 @@ fn one_and_two_threads_give_bitwise_identical_states() {
         assert_eq!(bits(p), bits(q), "particle {} differs", p.id);
     }
 }
+
+#[test]
+fn bonded_net_is_bitwise_identical_on_one_and_two_threads() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let mut scene = flexdem::Scene::load(std::path::Path::new("scenarios/net100.ron")).unwrap();
+            scene.scenario.outputs.clear();
+            let mut sim = flexdem::Simulation::new(&scene).unwrap();
+            sim.run_steps(300, |_| {}).unwrap();
+            sim.particles()
+        })
+    };
+    let (a, b) = (run(1), run(2));
+    for (p, q) in a.iter().zip(&b) {
+        let bits = |s: &ParticleState| [s.position, s.velocity, s.angular_velocity].map(|v| v.to_array().map(f64::to_bits));
+        assert_eq!(bits(p), bits(q), "particle {} differs", p.id);
+    }
+    assert!(a.iter().any(|p| p.velocity.z < 0.0), "the net must be moving");
+}
