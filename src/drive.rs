@@ -52,7 +52,8 @@ impl Plugin for LoadPlugin {
 #[derive(Resource, Clone, Copy, Debug)]
 pub struct Damping(pub f64);
 
-fn apply_damping(c: Res<Damping>, mut q: Query<(&Velocity, &Mass, &Motion, &mut Force), With<Particle>>) {
+/// Adds −c m v to every free particle.
+pub fn apply_damping(c: Res<Damping>, mut q: Query<(&Velocity, &Mass, &Motion, &mut Force), With<Particle>>) {
     let Some((v, m, motion, mut f)) = single_table(q.contiguous_iter_mut().expect("dense particle table")) else { return };
     f.bypass_change_detection().par_chunks_mut(CHUNK).enumerate().for_each(|(ch, fs)| {
         for (k, f) in fs.iter_mut().enumerate() {
