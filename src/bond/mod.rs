@@ -23,7 +23,7 @@ use crate::solver::{Clock, SolverParams};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 pub use parallel_bond::elastic_energy;
-use parallel_bond::{breaks, update_parallel_bond, BondKinematics};
+use parallel_bond::{bond_action, breaks, update_parallel_bond, BondKinematics};
 use rayon::prelude::*;
 
 /// A bond between the particles in table rows `i` and `j` (= their [`ParticleId`]s).
@@ -41,13 +41,11 @@ pub struct Bond {
     pub formed_at: f64,
 }
 
-/// Loads stored in a bond and what it exerts this step.
+/// Loads stored in a bond (what it exerts follows from them: [`parallel_bond::bond_action`]).
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
 pub struct BondState {
     /// Stored force and moments.
     pub loads: BondLoads,
-    /// Force and torques of this step.
-    pub action: BondAction,
 }
 
 /// Parameters of every bond type, with their names.
@@ -123,7 +121,7 @@ pub fn update_bonds(
         for (s, b) in states.iter_mut().zip(bonds) {
             let (i, j) = (b.i as usize, b.j as usize);
             let k = BondKinematics { x_i: x[i].0, x_j: x[j].0, v_i: v[i].0, v_j: v[j].0, w_i: w[i].0, w_j: w[j].0 };
-            s.action = update_parallel_bond(&types.params[b.kind as usize], &b.section, &mut s.loads, &k, dt);
+            update_parallel_bond(&types.params[b.kind as usize], &b.section, &mut s.loads, &k, dt);
         }
     });
 }
@@ -148,12 +146,12 @@ pub fn apply_bond_forces(
             for (q, (f, tq)) in fs.iter_mut().zip(ts).enumerate() {
                 let p = c * CHUNK + q;
                 for &b in &t.as_i[t.as_i_start[p] as usize..t.as_i_start[p + 1] as usize] {
-                    let a = &state[b as usize].action;
+                    let a = bond_action(&state[b as usize].loads);
                     f.0 -= a.force_on_j;
                     tq.0 += a.torque_on_i;
                 }
                 for &b in &t.as_j[t.as_j_start[p] as usize..t.as_j_start[p + 1] as usize] {
-                    let a = &state[b as usize].action;
+                    let a = bond_action(&state[b as usize].loads);
                     f.0 += a.force_on_j;
                     tq.0 += a.torque_on_j;
                 }

@@ -56,6 +56,8 @@ pub struct BondLoads {
     pub m_t: DVec3,
     /// Bond normal at the last update.
     pub normal: DVec3,
+    /// Half the centre distance at the last update, m (the lever of the shear force).
+    pub half_length: f64,
 }
 
 /// Kinematics of the two bonded particles.
@@ -134,8 +136,10 @@ fn small_angle_sin_cos(a: f64) -> (f64, f64) {
 
 /// One incremental update of the stored loads (PHYSICS.md §2):
 /// δF_n = −v_n S_n A δt, δF_t = −v_t S_t A δt, δM_n = −ω_n S_t J δt, δM_t = −ω_t S_n I δt,
-/// with the relative velocity taken at the bond centre. Returns what the bond exerts.
-pub fn update_parallel_bond(p: &BondParams, s: &Section, loads: &mut BondLoads, k: &BondKinematics, dt: f64) -> BondAction {
+/// with the relative velocity taken at the bond centre. [`bond_action`] gives what the
+/// bond then exerts.
+#[inline]
+pub fn update_parallel_bond(p: &BondParams, s: &Section, loads: &mut BondLoads, k: &BondKinematics, dt: f64) {
     let d = k.x_j - k.x_i;
     let length = d.length();
     let n = d * (1.0 / length);
@@ -166,11 +170,17 @@ pub fn update_parallel_bond(p: &BondParams, s: &Section, loads: &mut BondLoads, 
     loads.f_t -= v_t * p.s_t * s.area * dt;
     loads.m_n -= w_n * p.s_t * s.j * dt;
     loads.m_t -= w_t * p.s_n * s.i * dt;
+    loads.half_length = half;
+}
 
+/// Force and torques the stored loads exert.
+#[inline]
+pub fn bond_action(loads: &BondLoads) -> BondAction {
+    let n = loads.normal;
     let force_on_j = loads.f_n * n + loads.f_t;
     let moment_on_j = loads.m_n * n + loads.m_t;
     // The shear force acts at the bond centre: arms −half n (from j) and +half n (from i).
-    let lever = half * n.cross(loads.f_t);
+    let lever = loads.half_length * n.cross(loads.f_t);
     BondAction { force_on_j, torque_on_i: -moment_on_j - lever, torque_on_j: moment_on_j - lever }
 }
 
@@ -231,8 +241,8 @@ mod tests {
         let mut k = at_rest(DVec3::new(2.0 * R, 0.0, 0.0));
         k.v_j = v;
         k.w_j = w;
-        let a = update_parallel_bond(&P, &s, &mut loads, &k, DT);
-        (loads, a)
+        update_parallel_bond(&P, &s, &mut loads, &k, DT);
+        (loads, bond_action(&loads))
     }
 
     #[test]
