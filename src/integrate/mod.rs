@@ -56,11 +56,11 @@ pub fn kick_and_drift(solver: Res<SolverParams>, mut particles: KickQuery) {
         .enumerate()
         .for_each(|(c, (xs, vs, ws, fs, ts))| {
             let rows = c * CHUNK..c * CHUNK + xs.len();
-            let (m, inertia, motion) = (&m[rows.clone()], &inertia[rows.clone()], &motion[rows]);
-            for (k, (((x, v), w), (f, t))) in xs.iter_mut().zip(vs).zip(ws).zip(fs.iter_mut().zip(ts)).enumerate() {
-                match motion[k] {
+            let bodies = m[rows.clone()].iter().zip(&inertia[rows.clone()]).zip(&motion[rows]);
+            for ((((x, v), w), (f, t)), ((m, i), motion)) in xs.iter_mut().zip(vs).zip(ws).zip(fs.iter_mut().zip(ts)).zip(bodies) {
+                match motion {
                     Motion::Free => {
-                        (v.0, w.0) = half_kick(v.0, w.0, f.0, t.0, m[k].0, inertia[k].0, g, 0.5 * dt);
+                        (v.0, w.0) = half_kick(v.0, w.0, f.0, t.0, m.0, i.0, g, 0.5 * dt);
                         x.0 += v.0 * dt;
                     }
                     Motion::Driven => x.0 += v.0 * dt,
@@ -101,23 +101,27 @@ pub fn final_kick(solver: Res<SolverParams>, clock: Res<Clock>, mut blowup: ResM
         return;
     };
     let (dt, g) = (solver.dt, solver.gravity);
+    // Two comparisons per particle, branch-free: they fail for NaN and ∞ as well, so they
+    // also catch a non-finite state (only free particles can reach one).
+    let dt2 = dt * dt;
     let unstable = |v: DVec3, w: DVec3, r: f64, motion: Motion| {
-        !(v.is_finite() && w.is_finite()) || (motion == Motion::Free && v.length_squared() * dt * dt > r * r)
+        (motion == Motion::Free) & !((v.length_squared() * dt2 <= r * r) & (w.length_squared() <= f64::MAX))
     };
     let bad = (v.bypass_change_detection().par_chunks_mut(CHUNK), w.bypass_change_detection().par_chunks_mut(CHUNK))
         .into_par_iter()
         .enumerate()
         .filter_map(|(c, (vs, ws))| {
             let rows = c * CHUNK..c * CHUNK + vs.len();
-            let (f, t, m, inertia, motion, radius) =
-                (&f[rows.clone()], &t[rows.clone()], &m[rows.clone()], &inertia[rows.clone()], &motion[rows.clone()], &radius[rows]);
+            let (motion, radius) = (&motion[rows.clone()], &radius[rows.clone()]);
+            let loads = f[rows.clone()].iter().zip(&t[rows.clone()]);
+            let bodies = m[rows.clone()].iter().zip(&inertia[rows]).zip(motion.iter().zip(radius));
             let mut any = false;
-            for (k, (v, w)) in vs.iter_mut().zip(ws.iter_mut()).enumerate() {
-                if motion[k] == Motion::Free {
-                    (v.0, w.0) = half_kick(v.0, w.0, f[k].0, t[k].0, m[k].0, inertia[k].0, g, 0.5 * dt);
+            for (((v, w), (f, t)), ((m, i), (motion, r))) in vs.iter_mut().zip(ws.iter_mut()).zip(loads).zip(bodies) {
+                if *motion == Motion::Free {
+                    (v.0, w.0) = half_kick(v.0, w.0, f.0, t.0, m.0, i.0, g, 0.5 * dt);
                 }
                 // x is finite while v was at the previous step, so checking v and ω suffices.
-                any |= unstable(v.0, w.0, radius[k].0, motion[k]);
+                any |= unstable(v.0, w.0, r.0, *motion);
             }
             let first = || (0..vs.len()).find(|&k| unstable(vs[k].0, ws[k].0, radius[k].0, motion[k]));
             if any { first().map(|k| c * CHUNK + k) } else { None }
