@@ -197,6 +197,23 @@ pub enum Layout {
         /// Bond type name.
         bond: String,
     },
+    /// Spheres evenly on a circle around `center`, perpendicular to `axis`: with
+    /// `motion: Fixed` and an auto-bonding rule to the cable, the study's end fixing (the
+    /// cable passes through the ring; once the bonds break it slides through).
+    Ring {
+        /// Centre of the circle, m.
+        center: DVec3,
+        /// Normal of the circle's plane (the cable direction).
+        axis: DVec3,
+        /// Radius of the circle through the sphere centres, m.
+        #[serde(deserialize_with = "positive")]
+        ring_radius: f64,
+        /// Sphere radius, m.
+        #[serde(deserialize_with = "positive")]
+        radius: f64,
+        /// Number of spheres.
+        count: u32,
+    },
     /// A net of bonded wires: one wire every `opening` along `u` and along `v` (unit
     /// vectors of the net's plane) across `extent`; wires share the sphere where they cross.
     Net {

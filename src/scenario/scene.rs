@@ -121,6 +121,12 @@ impl Scene {
                     (placed, pairs) = generators::cable(points, *radius, spacing.unwrap_or(2.0 * radius));
                     placed
                 }
+                Layout::Ring { center, axis, ring_radius, radius, count } => {
+                    if axis.length() == 0.0 {
+                        return Err(src.error_at("axis", "the ring axis must not be zero"));
+                    }
+                    generators::ring(*center, *axis, *ring_radius, *radius, *count)
+                }
                 Layout::Net { origin, u, v, extent, opening, radius, spacing, bond, rim: rim_motion } => {
                     let spacing = spacing.unwrap_or(2.0 * radius);
                     let ratio = opening / spacing;

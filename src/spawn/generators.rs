@@ -88,6 +88,21 @@ pub fn net(origin: DVec3, u: DVec3, v: DVec3, extent: (f64, f64), opening: f64, 
     (spheres, bonds, rim)
 }
 
+/// `count` spheres evenly on a circle of radius `ring_radius` about `center`, in the plane
+/// perpendicular to `axis` (the study's end fixing: a ring of fixed particles around a
+/// cable end).
+pub fn ring(center: DVec3, axis: DVec3, ring_radius: f64, radius: f64, count: u32) -> Vec<Placed> {
+    let a = axis.normalize();
+    let e1 = a.any_orthonormal_vector();
+    let e2 = a.cross(e1);
+    (0..count)
+        .map(|k| {
+            let phi = std::f64::consts::TAU * k as f64 / count as f64;
+            Placed::at(center + ring_radius * (phi.cos() * e1 + phi.sin() * e2), radius)
+        })
+        .collect()
+}
+
 /// SplitMix64: a tiny, well-mixed generator; the seed fully determines the packing.
 struct SplitMix64(u64);
 
@@ -176,6 +191,16 @@ mod tests {
         let (p, b, _) = net(DVec3::ZERO, DVec3::X, DVec3::Z, (0.6, 0.6), 0.3, 0.02, 0.01);
         assert_eq!(b.len(), 2 * 3 * 30);
         assert_eq!(p.len(), 3 * 31 + 3 * 31 - 9);
+    }
+
+    #[test]
+    fn ring_is_perpendicular_to_its_axis() {
+        let c = DVec3::new(1.0, 2.0, 3.0);
+        let p = ring(c, DVec3::new(0.0, 0.0, 2.0), 0.04, 0.02, 6);
+        assert_eq!(p.len(), 6);
+        for s in &p {
+            assert!(((s.position - c).length() - 0.04).abs() < 1e-15 && (s.position.z - 3.0).abs() < 1e-15);
+        }
     }
 
     #[test]
