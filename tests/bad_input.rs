@@ -1,14 +1,8 @@
 //! Malformed scenarios give a located message (file:line:col), a hint where one helps, a
 //! non-zero exit code and never a panic.
 
-use std::process::Command;
-
-fn flexdem(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_flexdem")).args(args).output().expect("runs the binary");
-    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
-    assert!(!stderr.contains("panicked"), "{args:?} panicked:\n{stderr}");
-    (out.status.code().unwrap_or(-1), stderr)
-}
+mod common;
+use common::flexdem;
 
 fn rejects(file: &str, location: &str, message: &str) {
     let path = format!("tests/bad_scenarios/{file}");

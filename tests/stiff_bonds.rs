@@ -13,7 +13,6 @@ use common::*;
 use flexdem::bond::{elastic_energy, Bond, BondState, BondTypes};
 use flexdem::components::{Motion, ParticleId, Velocity};
 use flexdem::diagnostics::energy::kinetic_energy;
-use std::process::Command;
 
 fn stiff_chain(dt: &str) -> String {
     format!(
@@ -64,12 +63,6 @@ fn bond_1000x_stiffer_is_stable_at_the_binding_limit() {
     assert!(hi < 1.25 * e0 && lo > 0.75 * e0, "energy left [{lo}, {hi}] around {e0}");
 }
 
-fn flexdem(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_flexdem")).args(args).output().unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    (out.status.code().unwrap_or(-1), stderr)
-}
 
 #[test]
 fn step_three_times_the_limit_is_refused() {

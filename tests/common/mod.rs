@@ -5,6 +5,7 @@ use flexdem::contact::PairContacts;
 use flexdem::wall::WallContacts;
 use flexdem::{Scene, Simulation};
 use std::path::Path;
+use std::process::Command;
 
 /// Resolves scenario text; panics with the located error if it is invalid.
 pub fn scene(ron: &str) -> Scene {
@@ -87,3 +88,11 @@ pub fn impact(mut sim: Simulation, wall: bool, t_max: f64) -> Impact {
     Impact { peak_force: peak, max_overlap: overlap, duration: steps_in_contact as f64 * dt, v_after: p[0].velocity, w_after: p[0].angular_velocity }
 }
 
+
+/// Runs the flexdem binary; returns the exit code and stderr, and fails on a panic.
+pub fn flexdem(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_flexdem")).args(args).output().expect("runs the binary");
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(!stderr.contains("panicked"), "{args:?} panicked:\n{stderr}");
+    (out.status.code().unwrap_or(-1), stderr)
+}
