@@ -23,7 +23,7 @@ impl fmt::Display for RunError {
                 let what = match r.reason {
                     BlowupReason::NonFinite => "became non-finite".to_owned(),
                     BlowupReason::TooFast { distance, radius } => {
-                        format!("moved {distance:.3e} m in one step, more than its radius {radius:.3e} m,")
+                        format!("moved {distance:.3e} m in one step, more than the smallest radius {radius:.3e} m,")
                     }
                 };
                 write!(

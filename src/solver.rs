@@ -50,12 +50,12 @@ pub struct BlowupReport {
 pub enum BlowupReason {
     /// A position, velocity or angular velocity is NaN or infinite.
     NonFinite,
-    /// The particle moved more than its own radius in one step: contacts and bonds are no
-    /// longer resolved, energy is being created.
+    /// The particle moved more than the smallest radius of the scene in one step: contacts
+    /// and bonds are no longer resolved, energy is being created.
     TooFast {
         /// Distance moved in the step, m.
         distance: f64,
-        /// The particle's radius, m.
+        /// The smallest radius, m.
         radius: f64,
     },
 }

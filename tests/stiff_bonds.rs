@@ -76,5 +76,5 @@ fn forced_unstable_step_stops_the_run_with_where_and_when() {
     let dir = std::env::temp_dir().join("flexdem-unstable-bond");
     let (code, stderr) = flexdem(&["run", "tests/unstable_bond_forced.ron", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 3, "{stderr}");
-    assert!(stderr.contains("error: the state of particle 1 moved") && stderr.contains("more than its radius 2.000e-2 m, at step 4 (t = 2.000000e-4 s)"), "{stderr}");
+    assert!(stderr.contains("error: the state of particle 1 moved") && stderr.contains("more than the smallest radius 2.000e-2 m, at step 4 (t = 2.000000e-4 s)"), "{stderr}");
 }

@@ -87,51 +87,62 @@ type FinalKickQuery<'w, 's> = Query<
         &'static MomentOfInertia,
         &'static Motion,
         &'static ParticleId,
-        &'static Radius,
     ),
     With<Particle>,
 >;
 
+/// The stability watchdog's threshold: no particle may move more than this in one step, m
+/// (the smallest radius of the scene: an explicit DEM step is only meaningful while |v| Δt
+/// is a small fraction of a radius; beyond, contacts and bonds are skipped over and energy
+/// is created).
+#[derive(Resource, Clone, Copy, Debug)]
+pub struct StepDistanceLimit(pub f64);
+
 /// Second half-kick and the stability watchdog: records the first particle whose state is
-/// non-finite or which moved more than its own radius in one step (an explicit DEM step is
-/// only meaningful while |v| Δt is a small fraction of a radius).
-pub fn final_kick(solver: Res<SolverParams>, clock: Res<Clock>, mut blowup: ResMut<Blowup>, mut particles: FinalKickQuery) {
-    let Some((x, mut v, mut w, f, t, m, inertia, motion, id, radius)) =
+/// non-finite or which moved more than [`StepDistanceLimit`] in one step.
+pub fn final_kick(
+    solver: Res<SolverParams>,
+    clock: Res<Clock>,
+    limit: Res<StepDistanceLimit>,
+    mut blowup: ResMut<Blowup>,
+    mut particles: FinalKickQuery,
+) {
+    let Some((x, mut v, mut w, f, t, m, inertia, motion, id)) =
         single_table(particles.contiguous_iter_mut().expect("dense particle table"))
     else {
         return;
     };
     let (dt, g) = (solver.dt, solver.gravity);
-    // Two comparisons per particle, branch-free: they fail for NaN and ∞ as well, so they
-    // also catch a non-finite state (only free particles can reach one).
-    let dt2 = dt * dt;
-    let unstable = |v: DVec3, w: DVec3, r: f64, motion: Motion| {
-        (motion == Motion::Free) & !((v.length_squared() * dt2 <= r * r) & (w.length_squared() <= f64::MAX))
-    };
+    let max_v2 = (limit.0 / dt).powi(2);
+    let unstable = |v: DVec3, w: DVec3| !((v.length_squared() <= max_v2) & (w.length_squared() <= f64::MAX));
     let bad = (v.bypass_change_detection().par_chunks_mut(CHUNK), w.bypass_change_detection().par_chunks_mut(CHUNK))
         .into_par_iter()
         .enumerate()
         .filter_map(|(c, (vs, ws))| {
             let rows = c * CHUNK..c * CHUNK + vs.len();
-            let (motion, radius) = (&motion[rows.clone()], &radius[rows.clone()]);
             let loads = f[rows.clone()].iter().zip(&t[rows.clone()]);
-            let bodies = m[rows.clone()].iter().zip(&inertia[rows]).zip(motion.iter().zip(radius));
-            let mut any = false;
-            for (((v, w), (f, t)), ((m, i), (motion, r))) in vs.iter_mut().zip(ws.iter_mut()).zip(loads).zip(bodies) {
+            let bodies = m[rows.clone()].iter().zip(&inertia[rows.clone()]).zip(&motion[rows]);
+            // Reductions, not per-particle tests: NaN and ∞ propagate through the sum, the
+            // largest speed is compared once. The suspect particle is searched only if needed.
+            let (mut sum, mut peak) = (0.0f64, 0.0f64);
+            for (((v, w), (f, t)), ((m, i), motion)) in vs.iter_mut().zip(ws.iter_mut()).zip(loads).zip(bodies) {
                 if *motion == Motion::Free {
                     (v.0, w.0) = half_kick(v.0, w.0, f.0, t.0, m.0, i.0, g, 0.5 * dt);
                 }
                 // x is finite while v was at the previous step, so checking v and ω suffices.
-                any |= unstable(v.0, w.0, r.0, *motion);
+                let v2 = v.0.length_squared();
+                sum += v2 + w.0.length_squared();
+                peak = peak.max(v2);
             }
-            let first = || (0..vs.len()).find(|&k| unstable(vs[k].0, ws[k].0, radius[k].0, motion[k]));
+            let any = !(sum <= f64::MAX) || peak > max_v2;
+            let first = || (0..vs.len()).find(|&k| unstable(vs[k].0, ws[k].0));
             if any { first().map(|k| c * CHUNK + k) } else { None }
         })
         .min();
     if let Some(k) = bad {
         let velocity = v.bypass_change_detection()[k].0;
         let reason = if velocity.is_finite() && w.bypass_change_detection()[k].0.is_finite() {
-            BlowupReason::TooFast { distance: velocity.length() * dt, radius: radius[k].0 }
+            BlowupReason::TooFast { distance: velocity.length() * dt, radius: limit.0 }
         } else {
             BlowupReason::NonFinite
         };
@@ -155,8 +166,10 @@ impl Plugin for IntegratePlugin {
     fn wanted(&self, scene: &Scene) -> Option<String> {
         Some(format!("velocity Verlet, dt = {:.4e} s", scene.dt))
     }
-    fn build(&self, _scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
         world.init_resource::<Blowup>();
+        let r_min = scene.spawns.iter().flat_map(|b| &b.particles).map(|p| p.radius.0).fold(f64::INFINITY, f64::min);
+        world.insert_resource(StepDistanceLimit(r_min));
         schedule.add_systems(kick_and_drift.in_set(StepSet::IntegrateFirst));
         schedule.add_systems((final_kick, advance_clock).chain().in_set(StepSet::IntegrateFinal));
         Ok(())
