@@ -47,4 +47,5 @@ pub fn form_auto_bonds(world: &mut World) {
         }
     }
     world.spawn_batch(new_bonds);
+    world.resource_mut::<super::BondTopology>().stale = true;
 }

@@ -83,6 +83,9 @@ pub struct BrokenBonds(pub Vec<BrokenBond>);
 /// Bonds of each particle (bond table rows), for the deterministic force sum.
 #[derive(Resource, Debug, Default)]
 pub struct BondTopology {
+    /// Set by every system that adds or removes bonds (rows move when a bond is removed, so
+    /// an unchanged count does not mean unchanged rows).
+    pub stale: bool,
     bonds: usize,
     as_i_start: Vec<u32>,
     as_i: Vec<u32>,
@@ -101,6 +104,7 @@ impl BondTopology {
         (self.as_i_start, self.as_i) = by(|b| b.i);
         (self.as_j_start, self.as_j) = by(|b| b.j);
         self.bonds = bonds.len();
+        self.stale = false;
     }
 }
 
@@ -135,7 +139,7 @@ pub fn apply_bond_forces(
     let Some((mut force, mut torque)) = single_table(particles.contiguous_iter_mut().expect("dense particle table")) else { return };
     let (bond, state): (&[Bond], &[BondState]) =
         single_table(bonds.contiguous_iter().expect("dense bond table")).unwrap_or((&[], &[]));
-    if topology.bonds != bond.len() || topology.as_i_start.len() != force.len() + 1 {
+    if topology.stale || topology.bonds != bond.len() || topology.as_i_start.len() != force.len() + 1 {
         topology.rebuild(bond, force.len());
     }
     let t = &*topology;
@@ -162,6 +166,7 @@ pub fn apply_bond_forces(
 /// Removes the bonds whose stresses reach their strength and records them.
 pub fn break_bonds(
     mut commands: Commands,
+    mut topology: ResMut<BondTopology>,
     types: Res<BondTypes>,
     clock: Res<Clock>,
     solver: Res<SolverParams>,
@@ -192,6 +197,7 @@ pub fn break_bonds(
             criterion,
         });
         commands.entity(entity[b]).despawn();
+        topology.stale = true;
     }
 }
 

@@ -28,7 +28,12 @@ pub fn spawn_due(world: &mut World) {
     };
     for batch in due {
         world.spawn_batch(batch.particles);
-        world.spawn_batch(batch.bonds.into_iter().map(|b| (b, crate::bond::BondState::default())));
+        if !batch.bonds.is_empty() {
+            world.spawn_batch(batch.bonds.into_iter().map(|b| (b, crate::bond::BondState::default())));
+            if let Some(mut topology) = world.get_resource_mut::<crate::bond::BondTopology>() {
+                topology.stale = true;
+            }
+        }
     }
 }
 
