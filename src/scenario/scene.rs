@@ -183,7 +183,9 @@ impl Scene {
             if particles.is_empty() {
                 continue;
             }
-            // Bonds hold batch-local indices until the ids are known.
+            // Bonds hold batch-local indices until the ids are known. Sorted by their first
+            // particle, so the bond passes walk particles and bonds in the same order.
+            pairs.sort_unstable();
             let bonds = pairs
                 .iter()
                 .map(|&(a, b)| Bond {
