@@ -14,7 +14,8 @@ use rayon::prelude::*;
 #[derive(Resource, Clone, Debug, Default)]
 pub struct ExternalLoads(pub Vec<(u32, DVec3)>);
 
-fn apply_loads(loads: Res<ExternalLoads>, mut q: Query<&mut Force, With<Particle>>) {
+/// Adds the constant loads to their particles.
+pub fn apply_loads(loads: Res<ExternalLoads>, mut q: Query<&mut Force, With<Particle>>) {
     let Some(mut force) = single_table(q.contiguous_iter_mut().expect("dense particle table")) else { return };
     let force = force.bypass_change_detection();
     for &(row, f) in &loads.0 {

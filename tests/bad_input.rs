@@ -66,3 +66,26 @@ fn non_finite_state_stops_the_run_with_particle_step_and_time() {
     assert_eq!(code, 3, "{stderr}");
     assert!(stderr.contains("error: the state of particle 0 became non-finite at step 1 (t = 1.000000e-6 s)"), "{stderr}");
 }
+
+#[test]
+fn unknown_field_inside_a_layout() {
+    rejects("unknown_layout_field.ron", "4:85", "Unexpected field named `spaceing` in `Lattice`");
+}
+
+#[test]
+fn skewed_rectangle() {
+    rejects("skewed_rectangle.ron", "5:39", "the rectangle edges u and v must be perpendicular");
+}
+
+#[test]
+fn check_leaves_an_earlier_runs_output_alone() {
+    let (code, stderr) = flexdem(&["run", "scenarios/cable_tension.ron", "--steps", "3000"]);
+    assert_eq!(code, 0, "{stderr}");
+    let csv = "runs/cable_tension/tension.csv";
+    let rows = || std::fs::read_to_string(csv).unwrap().lines().count();
+    let before = rows();
+    assert!(before > 2, "the run wrote its series");
+    let (code, _) = flexdem(&["check", "scenarios/cable_tension.ron"]);
+    assert_eq!(code, 0);
+    assert_eq!(rows(), before, "check must not truncate the series");
+}

@@ -58,3 +58,22 @@ fn moving_wall_bats_a_resting_sphere_at_twice_its_speed() {
     println!("sphere leaves at {v:?}");
     assert!(rel(v.z, 3.0) < 1e-3, "v = {v:?}");
 }
+
+#[test]
+fn lone_sphere_with_rolling_friction_finds_a_wall_it_starts_far_from() {
+    // One particle: no neighbour list. The wall candidates must still follow its fall.
+    let mut sim = sim(
+        "(name: \"drop\", solver: (dt: RayleighFraction(0.2), duration: 0.5, gravity: (0, 0, -9.81)),
+          materials: [(name: \"m\", density: 2500, youngs_modulus: 1e8, poisson: 0.25)],
+          interactions: [(between: (\"m\", \"m\"), friction: 0.5, rolling_friction: 0.1, restitution: 0.5)],
+          generators: [(material: \"m\", layout: List([(position: (0, 0, 0.5), radius: 0.01)]))],
+          walls: [(material: \"m\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))])",
+    );
+    let mut lowest = f64::INFINITY;
+    for _ in 0..sim.total_steps {
+        sim.step().unwrap();
+        lowest = lowest.min(sim.particles()[0].position.z);
+    }
+    // It lands (the centre comes within its radius of the plane) and never goes through.
+    assert!(lowest > 0.009 && lowest < 0.01, "lowest centre height {lowest}");
+}

@@ -34,12 +34,14 @@ fn level_of(r: f64, r_min: f64) -> usize {
 
 /// Pairs `[searcher, other]` with |x_i − x_j| < r_i + r_j + skin, grouped by searcher in
 /// ascending order and sorted by `other` within a group. Deterministic for any thread count.
-pub fn find_pairs(positions: &[DVec3], radii: &[f64], skin: f64) -> Vec<[u32; 2]> {
+/// Levels are counted from `r_min`, which must not exceed any radius; pass the scene-wide
+/// smallest radius so that a pair keeps its searcher when smaller particles appear later.
+pub fn find_pairs(positions: &[DVec3], radii: &[f64], skin: f64, r_min: f64) -> Vec<[u32; 2]> {
     let n = positions.len();
     if n == 0 {
         return Vec::new();
     }
-    let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
+    let r_min = r_min.min(radii.iter().copied().fold(f64::INFINITY, f64::min));
     let level_index: Vec<usize> = radii.iter().map(|&r| level_of(r, r_min)).collect();
     let n_levels = level_index.iter().copied().max().unwrap_or(0) + 1;
 
@@ -152,7 +154,7 @@ mod tests {
         let radii: Vec<f64> = (0..n).map(|i| if i % 7 == 0 { 0.15 * rnd().max(0.3) } else { 0.01 + 0.02 * rnd() }).collect();
         let skin = 0.005;
         let mut found: Vec<(u32, u32)> =
-            find_pairs(&positions, &radii, skin).iter().map(|p| (p[0].min(p[1]), p[0].max(p[1]))).collect();
+            find_pairs(&positions, &radii, skin, 0.01).iter().map(|p| (p[0].min(p[1]), p[0].max(p[1]))).collect();
         found.sort_unstable();
         let expected = brute_force(&positions, &radii, skin);
         assert_eq!(found, expected);

@@ -23,6 +23,8 @@ pub const NEW_PAIR: u32 = u32::MAX;
 pub struct NeighborList {
     /// Skin distance, m.
     pub skin: f64,
+    /// Smallest radius of the whole scene (all spawn batches), m: fixes the size levels.
+    pub r_min: f64,
     /// Candidate pairs.
     pub pairs: Vec<[u32; 2]>,
     /// For each pair, its index in the previous list, or [`NEW_PAIR`]: owners of per-pair
@@ -48,7 +50,7 @@ impl NeighborList {
     /// Rebuilds the list from the current positions.
     pub fn rebuild(&mut self, positions: &[DVec3], radii: &[f64]) {
         let n = positions.len();
-        let pairs = grid::find_pairs(positions, radii, self.skin);
+        let pairs = grid::find_pairs(positions, radii, self.skin, self.r_min);
         let first_start = group_starts(n, pairs.iter().map(|p| p[0]));
         let old_keys: Vec<u32> = self.pairs.iter().map(|p| p[1]).collect();
         let new_keys: Vec<u32> = pairs.iter().map(|p| p[1]).collect();
@@ -144,7 +146,8 @@ impl Plugin for BroadPhasePlugin {
         (scene.particle_count() > 1).then(|| format!("{} particles; Verlet skin {:.3e} m", scene.particle_count(), scene.skin))
     }
     fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        world.insert_resource(NeighborList { skin: scene.skin, ..Default::default() });
+        let r_min = scene.spawns.iter().flat_map(|b| &b.particles).map(|p| p.radius.0).fold(f64::INFINITY, f64::min);
+        world.insert_resource(NeighborList { skin: scene.skin, r_min, ..Default::default() });
         schedule.add_systems(update_neighbor_list.in_set(StepSet::BroadPhase));
         Ok(())
     }

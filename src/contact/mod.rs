@@ -53,10 +53,13 @@ impl PairContacts {
         if self.generation == list.generation {
             return;
         }
-        self.shear = list.carried_from.iter().map(|&k| if k == NEW_PAIR { DVec3::ZERO } else { self.shear[k as usize] }).collect();
+        // Both the history and the touching flag follow the pair to its new index: a pair
+        // that separates in the rebuild step must still find its old `normal` to clear.
+        let carry = |k: u32| k != NEW_PAIR;
+        self.shear = list.carried_from.iter().map(|&k| if carry(k) { self.shear[k as usize] } else { DVec3::ZERO }).collect();
+        self.normal = list.carried_from.iter().map(|&k| if carry(k) { self.normal[k as usize] } else { 0.0 }).collect();
         let n = list.pairs.len();
         self.output.resize(n, PairOutput::default());
-        self.normal.resize(n, 0.0);
         self.generation = list.generation;
     }
 }
@@ -177,8 +180,8 @@ impl Plugin for ParticleContactPlugin {
 
 /// EDEM's constant directional torque: τ_i = −μ_r F_n R_i ω̂_i per contact (PHYSICS.md §1).
 pub fn apply_rolling_friction(
-    list: Res<NeighborList>,
-    contacts: Res<PairContacts>,
+    list: Option<Res<NeighborList>>,
+    contacts: Option<Res<PairContacts>>,
     walls: Option<Res<crate::wall::WallContacts>>,
     table: Res<InteractionTable>,
     mut particles: Query<(&AngularVelocity, &Radius, &MaterialIndex, &mut Torque), With<Particle>>,
@@ -188,7 +191,10 @@ pub fn apply_rolling_friction(
     };
     let walls = walls.as_deref();
     // Without a second particle there is no neighbour list, only walls.
-    let pairs_listed = list.first_start.len() == w.len() + 1;
+    let pairs = match (list.as_deref(), contacts.as_deref()) {
+        (Some(list), Some(contacts)) if list.first_start.len() == w.len() + 1 => Some((list, contacts)),
+        _ => None,
+    };
     torque.bypass_change_detection().par_chunks_mut(CHUNK).enumerate().for_each(|(c, ts)| {
         for (q, t) in ts.iter_mut().enumerate() {
             let p = c * CHUNK + q;
@@ -196,9 +202,9 @@ pub fn apply_rolling_friction(
             if speed == 0.0 {
                 continue;
             }
-            let mu_fn = |k: usize, other: usize| table.get(mat[p].0, mat[other].0).rolling_friction * contacts.normal[k].max(0.0);
             let mut sum = 0.0;
-            if pairs_listed {
+            if let Some((list, contacts)) = pairs {
+                let mu_fn = |k: usize, other: usize| table.get(mat[p].0, mat[other].0).rolling_friction * contacts.normal[k].max(0.0);
                 for k in list.first_start[p] as usize..list.first_start[p + 1] as usize {
                     sum += mu_fn(k, list.pairs[k][1] as usize);
                 }
@@ -225,9 +231,7 @@ impl Plugin for RollingFrictionPlugin {
         (scene.particle_count() > 0 && scene.interactions.any_rolling_friction())
             .then(|| "some interaction has rolling_friction > 0".to_owned())
     }
-    fn build(&self, _scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        world.init_resource::<NeighborList>();
-        world.init_resource::<PairContacts>();
+    fn build(&self, _scene: &Scene, _world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
         let system = apply_rolling_friction.in_set(StepSet::Contact).after(gather_pair_forces);
         schedule.add_systems(system.after(crate::wall::compute_wall_contacts));
         Ok(())

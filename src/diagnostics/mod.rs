@@ -75,13 +75,30 @@ pub fn group_span(world: &mut World, groups: (u16, u16)) -> f64 {
     centroid(0).distance(centroid(1))
 }
 
-/// An open CSV series and its sampling interval.
+/// A CSV series: opened at its first row (so that `flexdem check` never touches an earlier
+/// run's output), sampled every `interval_steps`.
 #[derive(Resource)]
 pub struct CsvSeries {
-    writer: std::io::BufWriter<std::fs::File>,
+    path: std::path::PathBuf,
+    header: String,
+    writer: Option<std::io::BufWriter<std::fs::File>>,
     interval_steps: u64,
     bonds: bool,
     span: Option<(u16, u16)>,
+}
+
+impl CsvSeries {
+    fn write_row(&mut self, row: &str) -> std::io::Result<()> {
+        if self.writer.is_none() {
+            if let Some(dir) = self.path.parent() {
+                std::fs::create_dir_all(dir)?;
+            }
+            let mut w = std::io::BufWriter::new(std::fs::File::create(&self.path)?);
+            writeln!(w, "{}", self.header)?;
+            self.writer = Some(w);
+        }
+        writeln!(self.writer.as_mut().expect("opened above"), "{row}")
+    }
 }
 
 /// Writes a row when the sampling interval has elapsed.
@@ -102,7 +119,11 @@ pub fn write_csv_series(world: &mut World) {
         row += &format!(",{:.9e}", group_span(world, groups));
     }
     let mut csv = world.resource_mut::<CsvSeries>();
-    writeln!(csv.writer, "{row}").expect("cannot write the CSV series");
+    if let Err(e) = csv.write_row(&row) {
+        // An output that cannot be written must not kill a long run: say so once, go on.
+        eprintln!("warning: cannot write {}: {e}; the series is switched off", csv.path.display());
+        csv.interval_steps = u64::MAX;
+    }
 }
 
 /// CSV of time, kinetic energies and contact counts.
@@ -130,10 +151,6 @@ impl Plugin for CsvSeriesPlugin {
         };
         let bonds = crate::bond::BondPlugin.wanted(scene).is_some();
         let dt = world.resource::<SolverParams>().dt;
-        let path = scene.out_dir.join(file);
-        let fail = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
-        std::fs::create_dir_all(&scene.out_dir).map_err(fail)?;
-        let mut writer = std::io::BufWriter::new(std::fs::File::create(&path).map_err(fail)?);
         let mut header = GlobalSample::HEADER.to_owned();
         if bonds {
             header += ",bonds,broken_bonds,max_bond_tension_N";
@@ -141,9 +158,8 @@ impl Plugin for CsvSeriesPlugin {
         if span.is_some() {
             header += ",span_m";
         }
-        writeln!(writer, "{header}").map_err(fail)?;
         let interval_steps = ((interval / dt).round() as u64).max(1);
-        world.insert_resource(CsvSeries { writer, interval_steps, bonds, span });
+        world.insert_resource(CsvSeries { path: scene.out_dir.join(file), header, writer: None, interval_steps, bonds, span });
         schedule.add_systems(write_csv_series.in_set(StepSet::Diagnostics));
         Ok(())
     }

@@ -97,7 +97,7 @@ pub fn auto_bond_pairs(rule: &AutoBond, positions: &[DVec3], materials: &[u16]) 
     let members: Vec<u32> = (0..positions.len() as u32).filter(|&k| materials[k as usize] == ma || materials[k as usize] == mb).collect();
     let x: Vec<DVec3> = members.iter().map(|&k| positions[k as usize]).collect();
     let r = vec![rule.contact_radius; x.len()];
-    crate::broad_phase::grid::find_pairs(&x, &r, 0.0)
+    crate::broad_phase::grid::find_pairs(&x, &r, 0.0, rule.contact_radius)
         .into_iter()
         .map(|[a, b]| (members[a as usize], members[b as usize]))
         .filter(|&(a, b)| {

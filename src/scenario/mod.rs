@@ -151,6 +151,7 @@ pub struct GeneratorSpec {
 
 /// Particle layouts.
 #[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Layout {
     /// A simple cubic block: centres at origin + (i sx, j sy, k sz).
     Lattice {
@@ -332,6 +333,7 @@ pub struct WallSpec {
 
 /// Wall geometry.
 #[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum WallShapeSpec {
     /// Infinite plane; particles live on the side the normal points to.
     Plane {
@@ -371,6 +373,7 @@ pub enum WallShapeSpec {
 
 /// Outputs of a run.
 #[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum OutputSpec {
     /// CSV of global series: time, kinetic energies, contact counts and, with bonds, the
     /// bond count, broken bonds and the largest bond tension.

@@ -324,14 +324,15 @@ impl Scene {
     }
 }
 
-/// The bond stiffness bound over generated bonds and the auto-bonds that form at t = 0.
+/// The bond stiffness bound over generated bonds and auto-bonds (at their initial positions).
 fn bond_limit(batches: &[SpawnBatch], auto_bonds: &[AutoBond], types: &ResolvedBondTypes) -> (f64, u32) {
     let all = || batches.iter().flat_map(|b| &b.particles);
     let (x, mat): (Vec<DVec3>, Vec<u16>) = all().map(|p| (p.position.0, p.material.0)).unzip();
     let radius: Vec<f64> = all().map(|p| p.radius.0).collect();
     let mut bonds: Vec<_> =
         batches.iter().flat_map(|b| &b.bonds).map(|b| (b.i, b.j, b.section, types.types.params[b.kind as usize])).collect();
-    for rule in auto_bonds.iter().filter(|r| r.at == 0.0) {
+    // Rules that fire later are estimated from the initial positions as well.
+    for rule in auto_bonds {
         for (a, b) in auto_bond_pairs(rule, &x, &mat) {
             let section = types.section(rule.kind, radius[a as usize], radius[b as usize]);
             bonds.push((a, b, section, types.types.params[rule.kind as usize]));
@@ -373,6 +374,11 @@ fn resolve_shape(spec: &WallShapeSpec, src: &Source, base: &Path) -> Result<Wall
         WallShapeSpec::Rectangle { origin, u, v } => {
             if u.cross(*v).length() == 0.0 {
                 return Err(src.error_at("Rectangle", "the rectangle edges u and v must not be parallel or zero"));
+            }
+            if u.dot(*v).abs() > 1e-9 * u.length() * v.length() {
+                return Err(src
+                    .error_at("Rectangle", "the rectangle edges u and v must be perpendicular")
+                    .with_hint("for a parallelogram use a Mesh of two triangles"));
             }
             WallShape::Rectangle { origin: *origin, u: *u, v: *v }
         }
