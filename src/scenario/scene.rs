@@ -116,6 +116,11 @@ impl Scene {
                     if points.len() < 2 {
                         return Err(src.error_at("Cable", "a cable needs at least two points"));
                     }
+                    if let Some(k) = points.windows(2).position(|w| w[0].distance(w[1]) < *radius) {
+                        return Err(src
+                            .error_at("Cable", format!("cable segment {} is shorter than the sphere radius: its spheres would overlap", k + 1))
+                            .with_hint("remove repeated points from the polyline"));
+                    }
                     bond_kind = bond_types.index(bond, src)?;
                     let placed;
                     (placed, pairs) = generators::cable(points, *radius, spacing.unwrap_or(2.0 * radius));
@@ -134,6 +139,9 @@ impl Scene {
                         return Err(src
                             .error_at("opening", format!("the net opening {opening} m is not a whole multiple of the sphere spacing {spacing} m"))
                             .with_hint("choose the opening as n × spacing (spacing defaults to 2 radius)"));
+                    }
+                    if !(extent.0 >= spacing && extent.1 >= spacing) {
+                        return Err(src.error_at("extent", format!("the net extent {extent:?} must be at least one sphere spacing ({spacing} m) along u and v")));
                     }
                     if u.length() == 0.0 || v.length() == 0.0 || u.cross(*v).length() == 0.0 {
                         return Err(src.error_at("Net", "the net directions u and v must be non-zero and not parallel"));
