@@ -13,6 +13,7 @@ pub mod components;
 pub mod contact;
 pub mod diagnostics;
 pub mod drive;
+pub mod impact;
 pub mod integrate;
 pub mod material;
 pub mod particles;

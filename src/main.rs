@@ -35,6 +35,51 @@ enum Command {
         /// Scenario file (RON).
         scenario: PathBuf,
     },
+    /// The empirical normal impact force of a debris flow (Xiao et al. 2019, eqs 4–10).
+    Estimate {
+        /// Flow velocity v, m/s.
+        #[arg(long)]
+        velocity: f64,
+        /// Flow depth h, m.
+        #[arg(long)]
+        depth: f64,
+        /// Barrier (deposit) width W, m.
+        #[arg(long)]
+        width: f64,
+        /// Debris density ρ, kg/m³.
+        #[arg(long, default_value_t = 2500.0)]
+        density: f64,
+        /// Slope θ, degrees.
+        #[arg(long, default_value_t = 40.0)]
+        slope: f64,
+        /// Impact area A, m² (default h W).
+        #[arg(long)]
+        area: Option<f64>,
+        /// Earth-pressure coefficient k (ignored with --rankine).
+        #[arg(long, default_value_t = 1.0)]
+        k: f64,
+        /// Coulomb–Rankine coefficient instead of k: "active" or "passive".
+        #[arg(long)]
+        rankine: Option<String>,
+        /// Rankine angles φ, α, δ, β in degrees, e.g. 35,0,20,0.
+        #[arg(long, value_delimiter = ',', num_args = 4)]
+        angles: Option<Vec<f64>>,
+        /// C_D = a Fr^−n: a (Hübl & Holzinger: 5).
+        #[arg(long, default_value_t = 9.0)]
+        a: f64,
+        /// C_D = a Fr^−n: n (Hübl & Holzinger: 0.8).
+        #[arg(long, default_value_t = 1.2)]
+        n: f64,
+        /// Dead-zone weight G, N.
+        #[arg(long, default_value_t = 0.0)]
+        dead_zone_weight: f64,
+        /// δ₁, debris–base friction angle, degrees (default atan 0.6).
+        #[arg(long, default_value_t = 30.963_756_532_073_52)]
+        delta1: f64,
+        /// δ₂, debris–barrier friction angle, degrees (default atan 0.6).
+        #[arg(long, default_value_t = 30.963_756_532_073_52)]
+        delta2: f64,
+    },
     /// Parallel-bond parameters from a cable's properties, verified by the tension test.
     Calibrate {
         /// Cable diameter, m.
@@ -65,6 +110,36 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let path = match &cli.command {
         Command::Run { scenario, .. } | Command::Check { scenario } => scenario.clone(),
+        Command::Estimate { velocity, depth, width, density, slope, area, k, rankine, angles, a, n, dead_zone_weight, delta1, delta2 } => {
+            use flexdem::impact::*;
+            let k = match (rankine.as_deref(), angles) {
+                (None, _) => EarthPressure::Coefficient(*k),
+                (Some(kind), Some(v)) if kind == "active" || kind == "passive" => {
+                    let r = RankineAngles { phi: v[0], alpha: v[1], delta: v[2], beta: v[3] };
+                    if kind == "active" { EarthPressure::Active(r) } else { EarthPressure::Passive(r) }
+                }
+                (Some(kind), _) => {
+                    eprintln!("error: --rankine {kind}: expected active or passive, with --angles φ,α,δ,β");
+                    return ExitCode::from(2);
+                }
+            };
+            let inputs = ImpactInputs {
+                density: *density, velocity: *velocity, depth: *depth, width: *width, area: *area, slope: *slope,
+                k, a: *a, n: *n, dead_zone_weight: *dead_zone_weight, delta1: *delta1, delta2: *delta2, g: 9.81,
+            };
+            if [*density, *velocity, *depth, *width].iter().any(|v| !(*v > 0.0 && v.is_finite())) {
+                eprintln!("error: density, velocity, depth and width must be positive");
+                return ExitCode::from(2);
+            }
+            let f = empirical_impact_force(&inputs);
+            println!("Fr = {:.4}  C_D = {:.4}  k = {:.4}", f.froude, f.c_d, inputs.k.value());
+            println!("F_p = {:.1} kN  F_d = {:.1} kN  F_g = {:.1} kN", f.f_p / 1e3, f.f_d / 1e3, f.f_g / 1e3);
+            println!("F = F_p + F_d + F_g = {:.1} kN", f.total / 1e3);
+            if !(0.8..6.0).contains(&f.froude) {
+                eprintln!("note: Fr = {:.2} is outside 0.8–6, where a = 9, n = 1.2 were fitted", f.froude);
+            }
+            return ExitCode::SUCCESS;
+        }
         Command::Calibrate { diameter, youngs_modulus, break_force, poisson, sphere_radius, shear_ratio, write } => {
             let targets = flexdem::calibrate::CableTargets {
                 diameter: *diameter,
@@ -86,7 +161,7 @@ fn main() -> ExitCode {
     };
     match cli.command {
         Command::Check { .. } => check(&scene),
-        Command::Calibrate { .. } => unreachable!("handled above"),
+        Command::Calibrate { .. } | Command::Estimate { .. } => unreachable!("handled above"),
         Command::Run { out, threads, steps, .. } => {
             if let Some(out) = out {
                 scene.out_dir = out;

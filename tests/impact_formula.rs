@@ -1,0 +1,46 @@
+//! The empirical impact force (Xiao et al. 2019, eqs 4–10) with the study's inputs. The
+//! paper does not print its density, friction angles or dead-zone weight; with ρ = 2500
+//! kg/m³ (Table 1), δ₁ = δ₂ = atan 0.6 (debris–channel friction, Table 2), θ = 40°, k = 1,
+//! a = 9, n = 1.2 and G = the whole debris weight (40.78 m³ × 2500 kg/m³ × g = 1000.1 kN),
+//! both of its results are reproduced within 0.35 %.
+
+use flexdem::impact::{empirical_impact_force, EarthPressure, ImpactInputs};
+
+fn study(velocity: f64, depth: f64) -> f64 {
+    let friction_angle = 0.6f64.atan().to_degrees();
+    empirical_impact_force(&ImpactInputs {
+        density: 2500.0,
+        velocity,
+        depth,
+        width: 13.5,
+        area: None,
+        slope: 40.0,
+        k: EarthPressure::Coefficient(1.0),
+        a: 9.0,
+        n: 1.2,
+        dead_zone_weight: 40.78 * 2500.0 * 9.81,
+        delta1: friction_angle,
+        delta2: friction_angle,
+        g: 9.81,
+    })
+    .total
+}
+
+#[test]
+fn study_wall_and_net_cases() {
+    let (wall, net) = (study(4.2, 1.15), study(4.9, 0.98));
+    println!("wall {:.1} kN (paper 2251.8), net {:.1} kN (paper 1981.9)", wall / 1e3, net / 1e3);
+    assert!((wall / 2251.8e3 - 1.0).abs() < 0.005);
+    assert!((net / 1981.9e3 - 1.0).abs() < 0.005);
+}
+
+#[test]
+fn estimate_command_prints_the_parts() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_flexdem"))
+        .args(["estimate", "--velocity", "4.2", "--depth", "1.15", "--width", "13.5", "--dead-zone-weight", "1000129.5"])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("F = F_p + F_d + F_g = 2258.9 kN"), "{stdout}");
+}
