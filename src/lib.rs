@@ -18,6 +18,8 @@ pub mod integrate;
 pub mod material;
 pub mod particles;
 pub mod plugin;
+#[cfg(feature = "record")]
+pub mod record;
 pub mod scenario;
 pub mod schedule;
 pub mod sim;

@@ -30,5 +30,7 @@ pub fn all_plugins() -> Vec<Box<dyn Plugin>> {
         Box::new(crate::drive::LoadPlugin),
         Box::new(crate::drive::DampingPlugin),
         Box::new(crate::diagnostics::CsvSeriesPlugin),
+        #[cfg(feature = "record")]
+        Box::new(crate::record::RecordPlugin),
     ]
 }

@@ -136,10 +136,16 @@ impl Plugin for CsvSeriesPlugin {
     fn wanted(&self, scene: &Scene) -> Option<String> {
         scene.scenario.outputs.iter().find_map(|o| match o {
             OutputSpec::Csv { file, interval, .. } => Some(format!("{file} every {interval} s")),
+            _ => None,
         })
     }
     fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        let Some(OutputSpec::Csv { file, interval, span }) = scene.scenario.outputs.first() else { return Ok(()) };
+        let Some((file, interval, span)) = scene.scenario.outputs.iter().find_map(|o| match o {
+            OutputSpec::Csv { file, interval, span } => Some((file, interval, span)),
+            _ => None,
+        }) else {
+            return Ok(());
+        };
         let group = |name: &str| {
             scene.groups.iter().position(|g| g == name).map(|g| g as u16).ok_or_else(|| {
                 format!("the CSV span names the group \"{name}\", but no generator has that name (groups: {:?})", scene.groups)

@@ -388,6 +388,15 @@ pub enum OutputSpec {
         #[serde(default)]
         span: Option<(String, String)>,
     },
+    /// A Rerun recording (`.rrd`): particles, bonds, walls and the series, one frame per
+    /// interval of simulated time. Open it with `rerun FILE.rrd` (README).
+    Rrd {
+        /// File name inside the run folder.
+        file: String,
+        /// Frame interval of simulated time, s.
+        #[serde(deserialize_with = "positive")]
+        interval: f64,
+    },
 }
 
 fn one() -> f64 {

@@ -293,6 +293,11 @@ impl Scene {
         let r_min = batches.iter().flat_map(|b| &b.particles).map(|p| p.radius.0).fold(f64::INFINITY, f64::min);
         let skin = solver.skin.unwrap_or(if r_min.is_finite() { 0.4 * r_min } else { 0.01 });
 
+        #[cfg(not(feature = "record"))]
+        if scenario.outputs.iter().any(|o| matches!(o, super::OutputSpec::Rrd { .. })) {
+            return Err(src.error_at("Rrd", "this flexdem was built without the `record` feature, so it cannot write .rrd files")
+                .with_hint("build with the default features (cargo build --release)"));
+        }
         let out_dir = Path::new("runs").join(&scenario.name);
         Ok(Scene {
             scenario,

@@ -1,0 +1,181 @@
+//! Rerun recordings (`.rrd`): particles, bonds, walls and the global series on a
+//! simulated-time timeline. Plugin: [`RecordPlugin`], on only when the scenario has an
+//! `Rrd` output (and the crate's `record` feature is on, as by default).
+//!
+//! What a frame holds:
+//! - `world/particles`: points with their radii, coloured by speed (blue at rest → red at
+//!   the frame's largest speed);
+//! - `world/bonds`: one line per intact bond, coloured by tension (grey unloaded → red at the
+//!   frame's largest tension; compressed bonds blue); broken bonds are removed from the lines
+//!   and shown as yellow points at their centre in `world/broken_bonds`;
+//! - `world/walls/<name>`: wall geometry (static; moving walls are logged every frame);
+//! - `series/*`: kinetic energies, contact counts and the largest bond tension, as scalars.
+
+mod colors;
+
+use crate::bond::{Bond, BondState, BrokenBonds};
+use crate::components::*;
+use crate::diagnostics::{bond_sample, global_sample};
+use crate::plugin::Plugin;
+use crate::scenario::{OutputSpec, Scene};
+use crate::schedule::StepSet;
+use crate::solver::{Clock, SolverParams};
+use crate::wall::{Wall, WallOffset, WallShape};
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+
+/// The open recording and its frame interval.
+#[derive(Resource)]
+pub struct Recorder {
+    rec: rerun::RecordingStream,
+    interval_steps: u64,
+    half_size: f64,
+}
+
+fn to_f32(v: DVec3) -> [f32; 3] {
+    [v.x as f32, v.y as f32, v.z as f32]
+}
+
+/// Triangles of a wall at its current offset (planes as a square of `half_size`).
+fn wall_triangles(wall: &Wall, offset: DVec3, half_size: f64) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
+    match &wall.shape {
+        WallShape::Plane { point, normal } => {
+            let e1 = normal.any_orthonormal_vector() * half_size;
+            let e2 = normal.cross(e1.normalize()) * half_size;
+            let c = *point + offset;
+            (vec![to_f32(c - e1 - e2), to_f32(c + e1 - e2), to_f32(c + e1 + e2), to_f32(c - e1 + e2)], vec![[0, 1, 2], [0, 2, 3]])
+        }
+        WallShape::Rectangle { origin, u, v } => {
+            let o = *origin + offset;
+            (vec![to_f32(o), to_f32(o + *u), to_f32(o + *u + *v), to_f32(o + *v)], vec![[0, 1, 2], [0, 2, 3]])
+        }
+        WallShape::Mesh(mesh) => (mesh.vertices.iter().map(|v| to_f32(*v + offset)).collect(), mesh.triangles.clone()),
+    }
+}
+
+fn log_walls(rec: &rerun::RecordingStream, world: &mut World, half_size: f64, moving_only: bool) -> rerun::RecordingStreamResult<()> {
+    let mut q = world.query::<(&Wall, &WallOffset)>();
+    for (wall, offset) in q.iter(world) {
+        let moving = wall.velocity != DVec3::ZERO;
+        if moving_only != moving {
+            continue;
+        }
+        let (vertices, triangles) = wall_triangles(wall, offset.0, half_size);
+        let mesh = rerun::Mesh3D::new(vertices).with_triangle_indices(triangles).with_albedo_factor(rerun::datatypes::Rgba32::from_unmultiplied_rgba(150, 150, 150, 120));
+        let path = format!("world/walls/{}", wall.name);
+        if moving { rec.log(path, &mesh)? } else { rec.log_static(path, &mesh)? }
+    }
+    Ok(())
+}
+
+fn log_frame(world: &mut World) -> rerun::RecordingStreamResult<()> {
+    let clock = *world.resource::<Clock>();
+    let (rec, half_size) = {
+        let r = world.resource::<Recorder>();
+        (r.rec.clone(), r.half_size)
+    };
+    rec.set_time_sequence("step", clock.step as i64);
+    rec.set_duration_secs("sim_time", clock.time);
+
+    let mut q = world.query_filtered::<(&Position, &Velocity, &Radius), With<Particle>>();
+    let (mut points, mut radii, mut speeds) = (Vec::new(), Vec::new(), Vec::new());
+    for (x, v, r) in q.iter(world) {
+        points.push(to_f32(x.0));
+        radii.push(r.0 as f32);
+        speeds.push(v.0.length());
+    }
+    let top = speeds.iter().copied().fold(0.0, f64::max);
+    let colors: Vec<rerun::Color> = speeds.iter().map(|s| colors::speed(*s, top)).collect();
+    rec.log("world/particles", &rerun::Points3D::new(points.clone()).with_radii(radii).with_colors(colors))?;
+
+    if world.contains_resource::<crate::bond::BondTypes>() {
+        let mut bonds = world.query::<(&Bond, &BondState)>();
+        let (mut strips, mut tensions) = (Vec::new(), Vec::new());
+        for (b, s) in bonds.iter(world) {
+            strips.push(vec![points[b.i as usize], points[b.j as usize]]);
+            tensions.push(-s.loads.f_n);
+        }
+        let top = tensions.iter().copied().fold(0.0, f64::max);
+        let colors: Vec<rerun::Color> = tensions.iter().map(|t| colors::tension(*t, top)).collect();
+        rec.log("world/bonds", &rerun::LineStrips3D::new(strips).with_colors(colors).with_radii([0.002f32]))?;
+        if let Some(broken) = world.get_resource::<BrokenBonds>() {
+            let centres: Vec<[f32; 3]> = broken.0.iter().map(|b| to_f32(b.position)).collect();
+            rec.log("world/broken_bonds", &rerun::Points3D::new(centres).with_colors([rerun::Color::from_rgb(255, 220, 0)]).with_radii([0.01f32]))?;
+        }
+    }
+    log_walls(&rec, world, half_size, true)?;
+
+    let g = global_sample(world);
+    rec.log("series/kinetic_translational_J", &rerun::Scalars::single(g.kinetic_translational))?;
+    rec.log("series/kinetic_rotational_J", &rerun::Scalars::single(g.kinetic_rotational))?;
+    rec.log("series/contacts", &rerun::Scalars::single(g.contacts as f64))?;
+    rec.log("series/wall_contacts", &rerun::Scalars::single(g.wall_contacts as f64))?;
+    if let Some((_, broken, tension)) = bond_sample(world) {
+        rec.log("series/max_bond_tension_N", &rerun::Scalars::single(tension))?;
+        rec.log("series/broken_bonds", &rerun::Scalars::single(broken as f64))?;
+    }
+    Ok(())
+}
+
+/// Logs a frame when the interval has elapsed (and the first frame at step 0).
+pub fn record_frame(world: &mut World) {
+    let step = world.resource::<Clock>().step;
+    let every = world.resource::<Recorder>().interval_steps;
+    if step % every != 0 {
+        return;
+    }
+    if let Err(e) = log_frame(world) {
+        eprintln!("warning: the recording failed ({e}); it is switched off");
+        world.resource_mut::<Recorder>().interval_steps = u64::MAX;
+    }
+}
+
+/// The Rerun recorder; on when the scenario asks for an `Rrd` output.
+pub struct RecordPlugin;
+
+impl Plugin for RecordPlugin {
+    fn name(&self) -> &'static str {
+        "record"
+    }
+    fn wanted(&self, scene: &Scene) -> Option<String> {
+        scene.scenario.outputs.iter().find_map(|o| match o {
+            OutputSpec::Rrd { file, interval } => Some(format!("{file} every {interval} s")),
+            _ => None,
+        })
+    }
+    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        let Some((file, interval)) = scene.scenario.outputs.iter().find_map(|o| match o {
+            OutputSpec::Rrd { file, interval } => Some((file.clone(), *interval)),
+            _ => None,
+        }) else {
+            return Ok(());
+        };
+        let path = scene.out_dir.join(&file);
+        std::fs::create_dir_all(&scene.out_dir).map_err(|e| format!("cannot create {}: {e}", scene.out_dir.display()))?;
+        let rec = rerun::RecordingStreamBuilder::new("flexdem")
+            .save(&path)
+            .map_err(|e| format!("cannot open the recording {}: {e}", path.display()))?;
+        rec.set_log_time_enabled(false);
+        rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP()).map_err(|e| e.to_string())?;
+        // Planes are drawn as squares as large as the scene.
+        let all = scene.spawns.iter().flat_map(|b| &b.particles).map(|p| p.position.0);
+        let (lo, hi) = all.fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), x| (lo.min(x), hi.max(x)));
+        let half_size = if lo.x.is_finite() { (hi - lo).max_element().max(1.0) } else { 1.0 };
+        let dt = world.resource::<SolverParams>().dt;
+        let interval_steps = ((interval / dt).round() as u64).max(1);
+        world.insert_resource(Recorder { rec: rec.clone(), interval_steps, half_size });
+        // Walls exist once their plugin has run; log the static ones on the first frame.
+        schedule.add_systems((log_static_walls.run_if(|c: Res<Clock>| c.step == 1), record_frame).chain().in_set(StepSet::Record));
+        Ok(())
+    }
+}
+
+fn log_static_walls(world: &mut World) {
+    let (rec, half_size) = {
+        let r = world.resource::<Recorder>();
+        (r.rec.clone(), r.half_size)
+    };
+    if let Err(e) = log_walls(&rec, world, half_size, false) {
+        eprintln!("warning: cannot record the walls: {e}");
+    }
+}

@@ -1,0 +1,67 @@
+//! A produced `.rrd` recording is read back with the rerun crate's own decoder: the
+//! expected entities are there, with one frame per interval, every particle in each frame,
+//! every intact bond, the walls and the series on the simulated-time timeline.
+#![cfg(feature = "record")]
+
+mod common;
+use rerun::external::re_log_encoding::DecoderApp;
+use rerun::log::{Chunk, LogMsg};
+use std::collections::BTreeMap;
+
+/// Rows per entity path and, for `world/particles`, the number of points of each row.
+fn contents(path: &std::path::Path) -> (BTreeMap<String, usize>, Vec<usize>, Vec<f64>) {
+    let reader = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    let (mut rows, mut points, mut ke) = (BTreeMap::new(), Vec::new(), Vec::new());
+    let positions = rerun::Points3D::descriptor_positions().component;
+    let scalars = rerun::Scalars::descriptor_scalars().component;
+    for msg in DecoderApp::decode_eager(reader).unwrap() {
+        let LogMsg::ArrowMsg(_, arrow) = msg.unwrap() else { continue };
+        let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
+        let entity = chunk.entity_path().to_string();
+        *rows.entry(entity.clone()).or_insert(0) += chunk.num_rows();
+        if entity == "/world/particles" {
+            points.extend(chunk.iter_slices::<[f32; 3]>(positions).map(|s| s.len()));
+        }
+        if entity == "/series/kinetic_translational_J" {
+            ke.extend(chunk.iter_slices::<f64>(scalars).flat_map(|s| s.to_vec()));
+        }
+    }
+    (rows, points, ke)
+}
+
+#[test]
+fn recording_holds_particles_bonds_walls_and_series() {
+    let dir = std::env::temp_dir().join("flexdem-record-test");
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut scene = common::scene(
+        "(name: \"rec\", solver: (dt: Fixed(2e-6), duration: 0.01, gravity: (0, 0, -9.81)),
+          materials: [(name: \"cable\", density: 5500, shear_modulus: 3e10, poisson: 0.15),
+                      (name: \"rock\", density: 2500, shear_modulus: 1e10, poisson: 0.2)],
+          interactions: [(between: (\"cable\", \"cable\"), friction: 0.5, restitution: 0.1),
+                         (between: (\"cable\", \"rock\"), friction: 0.5, restitution: 0.1),
+                         (between: (\"rock\", \"rock\"), friction: 0.5, restitution: 0.1)],
+          bond_types: [(name: \"b\", s_n: 8e10, s_t: 5e10)],
+          generators: [
+            (name: \"cable\", material: \"cable\", layout: Cable(points: [(0, 0, 0.1), (0.4, 0, 0.1)], radius: 0.02, bond: \"b\")),
+            (name: \"rocks\", material: \"rock\", layout: Lattice(radius: 0.05, origin: (0.1, 0, 0.3), spacing: (0.11, 0.11, 0.11), count: (3, 1, 1))),
+          ],
+          walls: [(name: \"floor\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))],
+          outputs: [Rrd(file: \"run.rrd\", interval: 1e-3)])",
+    );
+    scene.out_dir = dir.clone();
+    {
+        let mut sim = flexdem::Simulation::new(&scene).unwrap();
+        let steps = sim.total_steps;
+        sim.run_steps(steps, |_| {}).unwrap();
+    } // dropping the simulation finalises the file
+    let (rows, points, ke) = contents(&dir.join("run.rrd"));
+    println!("{rows:?}");
+    let frames = 10; // 0.01 s at 1e-3 s
+    assert_eq!(rows.get("/world/particles"), Some(&frames));
+    assert_eq!(points, vec![11 + 3; frames], "every particle in every frame");
+    assert_eq!(rows.get("/world/bonds"), Some(&frames));
+    assert!(rows.contains_key("/world/walls/floor"), "the floor is recorded");
+    assert_eq!(ke.len(), frames);
+    assert!(ke.windows(2).all(|w| w[1] > w[0]), "the rocks fall: kinetic energy grows {ke:?}");
+    assert_eq!(rows.get("/series/max_bond_tension_N"), Some(&frames));
+}
