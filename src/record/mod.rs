@@ -4,9 +4,9 @@
 //!
 //! What a frame holds:
 //! - `world/particles`: points with their radii, coloured by speed (blue at rest → red at
-//!   the frame's largest speed);
-//! - `world/bonds`: one line per intact bond, coloured by tension (grey unloaded → red at the
-//!   frame's largest tension; compressed bonds blue); broken bonds are removed from the lines
+//!   `max_speed`, or at the frame's largest speed);
+//! - `world/bonds`: one line per intact bond, coloured by tension (grey unloaded → red at
+//!   `max_tension`, or at the frame's largest; compressed bonds blue); broken bonds are removed from the lines
 //!   and shown as yellow points at their centre in `world/broken_bonds`;
 //! - `world/walls/<name>`: wall geometry (static; moving walls are logged every frame);
 //! - `series/*`: kinetic energies, contact counts and the largest bond tension, as scalars.
@@ -30,6 +30,8 @@ pub struct Recorder {
     rec: rerun::RecordingStream,
     interval_steps: u64,
     half_size: f64,
+    max_speed: Option<f64>,
+    max_tension: Option<f64>,
 }
 
 fn to_f32(v: DVec3) -> [f32; 3] {
@@ -70,9 +72,9 @@ fn log_walls(rec: &rerun::RecordingStream, world: &mut World, half_size: f64, mo
 
 fn log_frame(world: &mut World) -> rerun::RecordingStreamResult<()> {
     let clock = *world.resource::<Clock>();
-    let (rec, half_size) = {
+    let (rec, half_size, max_speed, max_tension) = {
         let r = world.resource::<Recorder>();
-        (r.rec.clone(), r.half_size)
+        (r.rec.clone(), r.half_size, r.max_speed, r.max_tension)
     };
     rec.set_time_sequence("step", clock.step as i64);
     rec.set_duration_secs("sim_time", clock.time);
@@ -84,7 +86,7 @@ fn log_frame(world: &mut World) -> rerun::RecordingStreamResult<()> {
         radii.push(r.0 as f32);
         speeds.push(v.0.length());
     }
-    let top = speeds.iter().copied().fold(0.0, f64::max);
+    let top = max_speed.unwrap_or_else(|| speeds.iter().copied().fold(0.0, f64::max));
     let colors: Vec<rerun::Color> = speeds.iter().map(|s| colors::speed(*s, top)).collect();
     rec.log("world/particles", &rerun::Points3D::new(points.clone()).with_radii(radii).with_colors(colors))?;
 
@@ -95,7 +97,7 @@ fn log_frame(world: &mut World) -> rerun::RecordingStreamResult<()> {
             strips.push(vec![points[b.i as usize], points[b.j as usize]]);
             tensions.push(-s.loads.f_n);
         }
-        let top = tensions.iter().copied().fold(0.0, f64::max);
+        let top = max_tension.unwrap_or_else(|| tensions.iter().copied().fold(0.0, f64::max));
         let colors: Vec<rerun::Color> = tensions.iter().map(|t| colors::tension(*t, top)).collect();
         rec.log("world/bonds", &rerun::LineStrips3D::new(strips).with_colors(colors).with_radii([0.002f32]))?;
         if let Some(broken) = world.get_resource::<BrokenBonds>() {
@@ -139,13 +141,13 @@ impl Plugin for RecordPlugin {
     }
     fn wanted(&self, scene: &Scene) -> Option<String> {
         scene.scenario.outputs.iter().find_map(|o| match o {
-            OutputSpec::Rrd { file, interval } => Some(format!("{file} every {interval} s")),
+            OutputSpec::Rrd { file, interval, .. } => Some(format!("{file} every {interval} s")),
             _ => None,
         })
     }
     fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        let Some((file, interval)) = scene.scenario.outputs.iter().find_map(|o| match o {
-            OutputSpec::Rrd { file, interval } => Some((file.clone(), *interval)),
+        let Some((file, interval, max_speed, max_tension)) = scene.scenario.outputs.iter().find_map(|o| match o {
+            OutputSpec::Rrd { file, interval, max_speed, max_tension } => Some((file.clone(), *interval, *max_speed, *max_tension)),
             _ => None,
         }) else {
             return Ok(());
@@ -163,7 +165,7 @@ impl Plugin for RecordPlugin {
         let half_size = if lo.x.is_finite() { (hi - lo).max_element().max(1.0) } else { 1.0 };
         let dt = world.resource::<SolverParams>().dt;
         let interval_steps = ((interval / dt).round() as u64).max(1);
-        world.insert_resource(Recorder { rec: rec.clone(), interval_steps, half_size });
+        world.insert_resource(Recorder { rec: rec.clone(), interval_steps, half_size, max_speed, max_tension });
         // Walls exist once their plugin has run; log the static ones on the first frame.
         schedule.add_systems((log_static_walls.run_if(|c: Res<Clock>| c.step == 1), record_frame).chain().in_set(StepSet::Record));
         Ok(())

@@ -396,6 +396,12 @@ pub enum OutputSpec {
         /// Frame interval of simulated time, s.
         #[serde(deserialize_with = "positive")]
         interval: f64,
+        /// Speed shown red, m/s (default: each frame's largest speed).
+        #[serde(default, deserialize_with = "positive_opt")]
+        max_speed: Option<f64>,
+        /// Bond tension shown red, N (default: each frame's largest tension).
+        #[serde(default, deserialize_with = "positive_opt")]
+        max_tension: Option<f64>,
     },
 }
 
