@@ -13,9 +13,9 @@
 //! 6. [`StepSet::Breakage`]: bonds whose stresses reach their strength are removed and logged.
 //! 7. [`StepSet::PostForce`]: the surviving bonds' forces are added to their particles, then
 //!    constant loads and global damping (and, later, dissipators).
-//! 8. [`StepSet::IntegrateFinal`]: second half-kick, non-finite guard, clock advance.
+//! 8. [`StepSet::IntegrateFinal`]: second half-kick, stability watchdog, clock advance.
 //! 9. [`StepSet::Diagnostics`]: series sampled at their interval.
-//! 10. [`StepSet::Record`]: recordings (none yet).
+//! 10. [`StepSet::Record`]: a Rerun frame every recording interval (when asked for).
 //!
 //! The schedule runs single-threaded with ambiguity detection as an error: systems are
 //! ordered, parallelism lives inside them (rayon), so results do not depend on threads.
