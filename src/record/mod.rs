@@ -132,6 +132,14 @@ pub fn record_frame(world: &mut World) {
     }
 }
 
+/// The scenario's `Rrd` output: file, interval, max speed, max tension.
+fn rrd_output(scene: &Scene) -> Option<(String, f64, Option<f64>, Option<f64>)> {
+    scene.scenario.outputs.iter().find_map(|o| match o {
+        OutputSpec::Rrd { file, interval, max_speed, max_tension } => Some((file.clone(), *interval, *max_speed, *max_tension)),
+        _ => None,
+    })
+}
+
 /// The Rerun recorder; on when the scenario asks for an `Rrd` output.
 pub struct RecordPlugin;
 
@@ -140,16 +148,10 @@ impl Plugin for RecordPlugin {
         "record"
     }
     fn wanted(&self, scene: &Scene) -> Option<String> {
-        scene.scenario.outputs.iter().find_map(|o| match o {
-            OutputSpec::Rrd { file, interval, .. } => Some(format!("{file} every {interval} s")),
-            _ => None,
-        })
+        rrd_output(scene).map(|(file, interval, ..)| format!("{file} every {interval} s"))
     }
     fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        let Some((file, interval, max_speed, max_tension)) = scene.scenario.outputs.iter().find_map(|o| match o {
-            OutputSpec::Rrd { file, interval, max_speed, max_tension } => Some((file.clone(), *interval, *max_speed, *max_tension)),
-            _ => None,
-        }) else {
+        let Some((file, interval, max_speed, max_tension)) = rrd_output(scene) else {
             return Ok(());
         };
         let path = scene.out_dir.join(&file);
