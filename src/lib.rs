@@ -17,6 +17,7 @@ pub mod impact;
 pub mod integrate;
 pub mod material;
 pub mod particles;
+pub mod plot;
 pub mod plugin;
 #[cfg(feature = "record")]
 pub mod record;

@@ -247,6 +247,19 @@ fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     let clock = sim.clock();
+    // The outputs are finished even after a failure: the series up to it are what explains it.
+    match sim.finish(&scene.scenario.name) {
+        Ok(files) => {
+            let (plots, others): (Vec<_>, Vec<_>) = files.iter().partition(|f| f.extension().is_some_and(|e| e == "png"));
+            for f in others {
+                eprintln!("wrote {}", f.display());
+            }
+            if let Some(dir) = plots.first().and_then(|p| p.parent()) {
+                eprintln!("wrote {} plots in {}", plots.len(), dir.display());
+            }
+        }
+        Err(e) => eprintln!("warning: {e}"),
+    }
     if let Err(e) = result {
         eprintln!("error: {e}");
         return ExitCode::from(3);

@@ -29,7 +29,7 @@ pub fn all_plugins() -> Vec<Box<dyn Plugin>> {
         Box::new(crate::bond::BreakagePlugin),
         Box::new(crate::drive::LoadPlugin),
         Box::new(crate::drive::DampingPlugin),
-        Box::new(crate::diagnostics::CsvSeriesPlugin),
+        Box::new(crate::diagnostics::DiagnosticsPlugin),
         #[cfg(feature = "record")]
         Box::new(crate::record::RecordPlugin),
     ]

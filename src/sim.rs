@@ -110,6 +110,15 @@ impl Simulation {
         Ok(())
     }
 
+    /// Ends the run's outputs: flushes the series, writes their summary and plots. Returns
+    /// the files written.
+    pub fn finish(&mut self, scenario: &str) -> Result<Vec<std::path::PathBuf>, String> {
+        match self.world.get_resource_mut::<crate::diagnostics::SeriesTable>() {
+            Some(mut table) => table.finish(scenario),
+            None => Ok(Vec::new()),
+        }
+    }
+
     /// The clock.
     pub fn clock(&self) -> Clock {
         *self.world.resource::<Clock>()

@@ -1,18 +1,31 @@
-//! Diagnostics: global time series written as CSV. Plugin: [`CsvSeriesPlugin`] (on only
-//! when the scenario asks for a CSV output).
+//! Diagnostics: time series sampled at an interval, written as CSV (with a summary of
+//! every series' peaks and, if asked, one PNG plot per series). Plugin:
+//! [`DiagnosticsPlugin`], on only when the scenario has a `Csv` output; each entry of its
+//! `series` list adds one system to the Diagnostics stage.
+//!
+//! Every diagnostic writes its columns into the [`SeriesTable`]; the systems run in the
+//! order of the scenario's list, then the row is committed.
 
 pub mod energy;
+pub mod kinetic;
+pub mod dead_zone;
+pub mod series;
+pub mod structure_force;
+pub mod tension;
+
+pub use series::{Column, SeriesTable};
 
 use crate::bond::{BondState, BondTypes, BrokenBonds};
+use crate::broad_phase::NeighborList;
 use crate::components::*;
 use crate::contact::PairContacts;
 use crate::plugin::Plugin;
-use crate::scenario::{OutputSpec, Scene};
+use crate::scenario::{OutputSpec, Scene, SeriesSpec};
 use crate::schedule::StepSet;
 use crate::solver::{Clock, SolverParams};
 use crate::wall::WallContacts;
 use bevy_ecs::prelude::*;
-use std::io::Write;
+use glam::DVec3;
 
 /// One row of the global series.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -27,15 +40,6 @@ pub struct GlobalSample {
     pub contacts: usize,
     /// Touching particle–wall contacts.
     pub wall_contacts: usize,
-}
-
-impl GlobalSample {
-    /// CSV header with units.
-    pub const HEADER: &'static str = "time_s,kinetic_translational_J,kinetic_rotational_J,contacts,wall_contacts";
-
-    fn csv_row(&self) -> String {
-        format!("{:.9e},{:.9e},{:.9e},{},{}", self.time, self.kinetic_translational, self.kinetic_rotational, self.contacts, self.wall_contacts)
-    }
 }
 
 /// Samples the global series from the world.
@@ -62,7 +66,7 @@ pub fn bond_sample(world: &mut World) -> Option<(usize, usize, f64)> {
 /// Distance between the centroids of two particle groups, m.
 pub fn group_span(world: &mut World, groups: (u16, u16)) -> f64 {
     let mut q = world.query_filtered::<(&GroupIndex, &Position), With<Particle>>();
-    let mut sums = [(glam::DVec3::ZERO, 0usize); 2];
+    let mut sums = [(DVec3::ZERO, 0usize); 2];
     for (g, x) in q.iter(world) {
         for (k, target) in [groups.0, groups.1].into_iter().enumerate() {
             if g.0 == target {
@@ -75,98 +79,228 @@ pub fn group_span(world: &mut World, groups: (u16, u16)) -> f64 {
     centroid(0).distance(centroid(1))
 }
 
-/// A CSV series: opened at its first row (so that `flexdem check` never touches an earlier
-/// run's output), sampled every `interval_steps`.
-#[derive(Resource)]
-pub struct CsvSeries {
-    path: std::path::PathBuf,
-    header: String,
-    writer: Option<std::io::BufWriter<std::fs::File>>,
-    interval_steps: u64,
+/// A diagnostic: the columns it adds and how it measures them.
+pub trait Diagnostic: Send + Sync + 'static {
+    /// Its columns, in order.
+    fn columns(&self) -> Vec<Column>;
+    /// One value per column, measured now.
+    fn sample(&mut self, world: &mut World) -> Vec<f64>;
+}
+
+/// The scene-wide series: kinetic energies, contact counts, bonds, an optional span.
+struct Global {
     bonds: bool,
     span: Option<(u16, u16)>,
 }
 
-impl CsvSeries {
-    fn write_row(&mut self, row: &str) -> std::io::Result<()> {
-        if self.writer.is_none() {
-            if let Some(dir) = self.path.parent() {
-                std::fs::create_dir_all(dir)?;
-            }
-            let mut w = std::io::BufWriter::new(std::fs::File::create(&self.path)?);
-            writeln!(w, "{}", self.header)?;
-            self.writer = Some(w);
+impl Diagnostic for Global {
+    fn columns(&self) -> Vec<Column> {
+        let mut c = vec![
+            Column::new("kinetic_translational", "J"),
+            Column::new("kinetic_rotational", "J"),
+            Column::new("contacts", ""),
+            Column::new("wall_contacts", ""),
+        ];
+        if self.bonds {
+            c.extend([Column::new("bonds", ""), Column::new("broken_bonds", ""), Column::new("max_bond_tension", "N")]);
         }
-        writeln!(self.writer.as_mut().expect("opened above"), "{row}")
+        if self.span.is_some() {
+            c.push(Column::new("span", "m"));
+        }
+        c
+    }
+    fn sample(&mut self, world: &mut World) -> Vec<f64> {
+        let g = global_sample(world);
+        let mut v = vec![g.kinetic_translational, g.kinetic_rotational, g.contacts as f64, g.wall_contacts as f64];
+        if self.bonds
+            && let Some((count, broken, tension)) = bond_sample(world)
+        {
+            v.extend([count as f64, broken as f64, tension]);
+        }
+        if let Some(groups) = self.span {
+            v.push(group_span(world, groups));
+        }
+        v
     }
 }
 
-/// Writes a row when the sampling interval has elapsed.
-pub fn write_csv_series(world: &mut World) {
-    let step = world.resource::<Clock>().step;
-    let (due, bonds, span) = {
-        let csv = world.resource::<CsvSeries>();
-        (csv.interval_steps, csv.bonds, csv.span)
-    };
-    if step % due != 0 {
-        return;
+/// Particles and walls named by a diagnostic (a structure, an impact target).
+#[derive(Clone, Debug, Default)]
+pub struct Targets {
+    /// Indexed by group: is the group a target?
+    pub groups: Vec<bool>,
+    /// Indexed by wall: is the wall a target?
+    pub walls: Vec<bool>,
+}
+
+impl Targets {
+    /// Resolves names of groups or walls (checked when the scene was resolved).
+    pub fn new(scene: &Scene, names: &[String]) -> Result<Self, String> {
+        let mut t = Targets { groups: vec![false; scene.groups.len()], walls: vec![false; scene.walls.len()] };
+        for name in names {
+            match (scene.groups.iter().position(|g| g == name), scene.walls.iter().position(|w| &w.name == name)) {
+                (Some(g), _) => t.groups[g] = true,
+                (None, Some(w)) => t.walls[w] = true,
+                (None, None) => return Err(format!("\"{name}\" is neither a group nor a wall")),
+            }
+        }
+        Ok(t)
     }
-    let mut row = global_sample(world).csv_row();
-    if bonds && let Some((count, broken, tension)) = bond_sample(world) {
-        row += &format!(",{count},{broken},{tension:.9e}");
+}
+
+/// Group of every particle, by id.
+pub fn groups_by_id(world: &mut World) -> Vec<u16> {
+    let mut q = world.query_filtered::<(&ParticleId, &GroupIndex), With<Particle>>();
+    let mut g = vec![0; q.iter(world).len()];
+    for (id, group) in q.iter(world) {
+        g[id.0 as usize] = group.0;
     }
-    if let Some(groups) = span {
-        row += &format!(",{:.9e}", group_span(world, groups));
+    g
+}
+
+/// Positions by id.
+pub fn positions_by_id(world: &mut World) -> Vec<DVec3> {
+    let mut q = world.query_filtered::<(&ParticleId, &Position), With<Particle>>();
+    let mut x = vec![DVec3::ZERO; q.iter(world).len()];
+    for (id, p) in q.iter(world) {
+        x[id.0 as usize] = p.0;
     }
-    let mut csv = world.resource_mut::<CsvSeries>();
-    if let Err(e) = csv.write_row(&row) {
+    x
+}
+
+/// Calls `visit(force on the target, contact point)` for every touching contact between
+/// a particle of `group` and a target particle or wall, in a fixed order.
+pub fn for_each_target_contact(world: &mut World, group: u16, targets: &Targets, mut visit: impl FnMut(DVec3, DVec3)) {
+    let groups = groups_by_id(world);
+    let x = positions_by_id(world);
+    if let (Some(list), Some(contacts)) = (world.get_resource::<NeighborList>(), world.get_resource::<PairContacts>()) {
+        for (k, &[i, j]) in list.pairs.iter().enumerate() {
+            if contacts.normal[k] == 0.0 {
+                continue;
+            }
+            let (i, j) = (i as usize, j as usize);
+            let f_on_i = contacts.output[k].force;
+            let point = 0.5 * (x[i] + x[j]);
+            if groups[i] == group && targets.groups[groups[j] as usize] {
+                visit(-f_on_i, point);
+            } else if groups[j] == group && targets.groups[groups[i] as usize] {
+                visit(f_on_i, point);
+            }
+        }
+    }
+    if let Some(walls) = world.get_resource::<WallContacts>() {
+        for p in 0..walls.start.len().saturating_sub(1) {
+            if groups[p] != group {
+                continue;
+            }
+            for k in walls.start[p] as usize..walls.start[p + 1] as usize {
+                if walls.normal[k] != 0.0 && targets.walls[walls.keys[k].0 as usize] {
+                    visit(-walls.force[k], x[p]);
+                }
+            }
+        }
+    }
+}
+
+/// The group index of a name (checked when the scene was resolved).
+pub fn group_index(scene: &Scene, name: &str) -> Result<u16, String> {
+    scene.groups.iter().position(|g| g == name).map(|g| g as u16).ok_or_else(|| {
+        format!("a diagnostic names the group \"{name}\", but no generator has that name (groups: {:?})", scene.groups)
+    })
+}
+
+fn build_diagnostic(spec: &SeriesSpec, scene: &Scene) -> Result<Box<dyn Diagnostic>, String> {
+    Ok(match spec {
+        SeriesSpec::Kinetic { group, impact } => {
+            Box::new(kinetic::GroupKinetic::new(group, group_index(scene, group)?, Targets::new(scene, impact)?))
+        }
+        SeriesSpec::DeadZone { group, min, max, rest_speed } => {
+            Box::new(dead_zone::DeadZone { name: group.clone(), group: group_index(scene, group)?, min: *min, max: *max, rest_speed: *rest_speed })
+        }
+        SeriesSpec::Cable { group, direction } => Box::new(tension::CableTension::new(group, group_index(scene, group)?, *direction)),
+        SeriesSpec::Mesh { group } => Box::new(tension::MeshTension { name: group.clone(), group: group_index(scene, group)? }),
+        SeriesSpec::Force { name, group, on, normal, area_cell } => Box::new(structure_force::StructureForce {
+            name: name.clone(),
+            group: group_index(scene, group)?,
+            targets: Targets::new(scene, on)?,
+            normal: normal.normalize(),
+            area_cell: *area_cell,
+        }),
+    })
+}
+
+/// Ordering slots of the Diagnostics stage: one per diagnostic, then the commit.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct SeriesSlot(usize);
+
+fn sample_due(clock: Res<Clock>, table: Res<SeriesTable>) -> bool {
+    clock.step % table.interval_steps == 0
+}
+
+fn commit_row(clock: Res<Clock>, mut table: ResMut<SeriesTable>) {
+    table.current[0] = clock.time;
+    if let Err(e) = table.commit(clock.step) {
         // An output that cannot be written must not kill a long run: say so once, go on.
-        eprintln!("warning: cannot write {}: {e}; the series is switched off", csv.path.display());
-        csv.interval_steps = u64::MAX;
+        eprintln!("warning: cannot write the series: {e}; the series are switched off");
+        table.interval_steps = u64::MAX;
     }
 }
 
-/// CSV of time, kinetic energies and contact counts.
-pub struct CsvSeriesPlugin;
+/// The scenario's `Csv` output: file, interval, span, series.
+type CsvOutput<'a> = (&'a String, f64, &'a Option<(String, String)>, &'a Vec<SeriesSpec>);
 
-impl Plugin for CsvSeriesPlugin {
+fn csv_output(scene: &Scene) -> Option<CsvOutput<'_>> {
+    scene.scenario.outputs.iter().find_map(|o| match o {
+        OutputSpec::Csv { file, interval, span, series } => Some((file, *interval, span, series)),
+        _ => None,
+    })
+}
+
+/// Time series, CSV, summary and plots.
+pub struct DiagnosticsPlugin;
+
+impl Plugin for DiagnosticsPlugin {
     fn name(&self) -> &'static str {
-        "csv_series"
+        "diagnostics"
     }
     fn wanted(&self, scene: &Scene) -> Option<String> {
-        scene.scenario.outputs.iter().find_map(|o| match o {
-            OutputSpec::Csv { file, interval, .. } => Some(format!("{file} every {interval} s")),
-            _ => None,
-        })
+        csv_output(scene).map(|(file, interval, _, series)| format!("{file} every {interval} s, {} series", series.len()))
     }
     fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        let Some((file, interval, span)) = scene.scenario.outputs.iter().find_map(|o| match o {
-            OutputSpec::Csv { file, interval, span } => Some((file, interval, span)),
-            _ => None,
-        }) else {
+        let Some((file, interval, span, specs)) = csv_output(scene) else {
             return Ok(());
         };
-        let group = |name: &str| {
-            scene.groups.iter().position(|g| g == name).map(|g| g as u16).ok_or_else(|| {
-                format!("the CSV span names the group \"{name}\", but no generator has that name (groups: {:?})", scene.groups)
-            })
-        };
         let span = match span {
-            Some((a, b)) => Some((group(a)?, group(b)?)),
+            Some((a, b)) => Some((group_index(scene, a)?, group_index(scene, b)?)),
             None => None,
         };
         let bonds = crate::bond::BondPlugin.wanted(scene).is_some();
+        let mut diagnostics: Vec<Box<dyn Diagnostic>> = vec![Box::new(Global { bonds, span })];
+        for spec in specs {
+            diagnostics.push(build_diagnostic(spec, scene)?);
+        }
         let dt = world.resource::<SolverParams>().dt;
-        let mut header = GlobalSample::HEADER.to_owned();
-        if bonds {
-            header += ",bonds,broken_bonds,max_bond_tension_N";
+        let mut table = SeriesTable::new(scene.out_dir.join(file), (interval / dt).round() as u64);
+        table.plot_dir = scene.scenario.outputs.iter().find_map(|o| match o {
+            OutputSpec::Plots { dir } => Some(scene.out_dir.join(dir)),
+            _ => None,
+        });
+        let count = diagnostics.len();
+        for (slot, mut d) in diagnostics.into_iter().enumerate() {
+            let first = table.add_columns(d.columns());
+            let system = move |world: &mut World| {
+                let values = d.sample(world);
+                world.resource_mut::<SeriesTable>().current[first..first + values.len()].copy_from_slice(&values);
+            };
+            schedule.configure_sets(SeriesSlot(slot).in_set(StepSet::Diagnostics));
+            if slot > 0 {
+                schedule.configure_sets(SeriesSlot(slot).after(SeriesSlot(slot - 1)));
+            }
+            schedule.add_systems(system.run_if(sample_due).in_set(SeriesSlot(slot)));
         }
-        if span.is_some() {
-            header += ",span_m";
-        }
-        let interval_steps = ((interval / dt).round() as u64).max(1);
-        world.insert_resource(CsvSeries { path: scene.out_dir.join(file), header, writer: None, interval_steps, bonds, span });
-        schedule.add_systems(write_csv_series.in_set(StepSet::Diagnostics));
+        schedule.configure_sets(SeriesSlot(count).in_set(StepSet::Diagnostics).after(SeriesSlot(count - 1)));
+        schedule.add_systems(commit_row.run_if(sample_due).in_set(SeriesSlot(count)));
+        world.insert_resource(table);
         Ok(())
     }
 }

@@ -15,7 +15,7 @@ mod colors;
 
 use crate::bond::{Bond, BondState, BrokenBonds};
 use crate::components::*;
-use crate::diagnostics::{bond_sample, global_sample};
+use crate::diagnostics::{bond_sample, global_sample, SeriesTable};
 use crate::plugin::Plugin;
 use crate::scenario::{OutputSpec, Scene};
 use crate::schedule::StepSet;
@@ -107,14 +107,17 @@ fn log_frame(world: &mut World) -> rerun::RecordingStreamResult<()> {
     }
     log_walls(&rec, world, half_size, true)?;
 
-    let g = global_sample(world);
-    rec.log("series/kinetic_translational_J", &rerun::Scalars::single(g.kinetic_translational))?;
-    rec.log("series/kinetic_rotational_J", &rerun::Scalars::single(g.kinetic_rotational))?;
-    rec.log("series/contacts", &rerun::Scalars::single(g.contacts as f64))?;
-    rec.log("series/wall_contacts", &rerun::Scalars::single(g.wall_contacts as f64))?;
-    if let Some((_, broken, tension)) = bond_sample(world) {
-        rec.log("series/max_bond_tension_N", &rerun::Scalars::single(tension))?;
-        rec.log("series/broken_bonds", &rerun::Scalars::single(broken as f64))?;
+    // With a Csv output, the series are logged as they are sampled (record_series).
+    if !world.contains_resource::<SeriesTable>() {
+        let g = global_sample(world);
+        rec.log("series/kinetic_translational_J", &rerun::Scalars::single(g.kinetic_translational))?;
+        rec.log("series/kinetic_rotational_J", &rerun::Scalars::single(g.kinetic_rotational))?;
+        rec.log("series/contacts", &rerun::Scalars::single(g.contacts as f64))?;
+        rec.log("series/wall_contacts", &rerun::Scalars::single(g.wall_contacts as f64))?;
+        if let Some((_, broken, tension)) = bond_sample(world) {
+            rec.log("series/max_bond_tension_N", &rerun::Scalars::single(tension))?;
+            rec.log("series/broken_bonds", &rerun::Scalars::single(broken as f64))?;
+        }
     }
     Ok(())
 }
@@ -129,6 +132,24 @@ pub fn record_frame(world: &mut World) {
     if let Err(e) = log_frame(world) {
         eprintln!("warning: the recording failed ({e}); it is switched off");
         world.resource_mut::<Recorder>().interval_steps = u64::MAX;
+    }
+}
+
+/// Logs every column of the series row sampled in this step, at the sample's time.
+pub fn record_series(clock: Res<Clock>, table: Option<Res<SeriesTable>>, recorder: Res<Recorder>) {
+    let Some(table) = table else { return };
+    if table.sampled_step != Some(clock.step) || recorder.interval_steps == u64::MAX {
+        return;
+    }
+    let row = table.rows.last().expect("a row was just sampled");
+    recorder.rec.set_time_sequence("step", clock.step as i64);
+    recorder.rec.set_duration_secs("sim_time", row[0]);
+    for (column, value) in table.columns.iter().zip(row).skip(1) {
+        if value.is_finite()
+            && let Err(e) = recorder.rec.log(format!("series/{}", column.header()), &rerun::Scalars::single(*value))
+        {
+            eprintln!("warning: cannot record the series ({e})");
+        }
     }
 }
 
@@ -169,7 +190,8 @@ impl Plugin for RecordPlugin {
         let interval_steps = ((interval / dt).round() as u64).max(1);
         world.insert_resource(Recorder { rec: rec.clone(), interval_steps, half_size, max_speed, max_tension });
         // Walls exist once their plugin has run; log the static ones on the first frame.
-        schedule.add_systems((log_static_walls.run_if(|c: Res<Clock>| c.step == 1), record_frame).chain().in_set(StepSet::Record));
+        let walls_once = log_static_walls.run_if(|c: Res<Clock>| c.step == 1);
+        schedule.add_systems((walls_once, record_frame, record_series).chain().in_set(StepSet::Record));
         Ok(())
     }
 }

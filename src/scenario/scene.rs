@@ -298,6 +298,7 @@ impl Scene {
             return Err(src.error_at("Rrd", "this flexdem was built without the `record` feature, so it cannot write .rrd files")
                 .with_hint("build with the default features (cargo build --release)"));
         }
+        check_output_names(&scenario.outputs, &groups, &walls, src)?;
         let out_dir = Path::new("runs").join(&scenario.name);
         Ok(Scene {
             scenario,
@@ -354,6 +355,57 @@ fn bond_limit(batches: &[SpawnBatch], auto_bonds: &[AutoBond], types: &ResolvedB
     let mass: Vec<f64> = all().map(|p| p.mass.0).collect();
     let inertia: Vec<f64> = all().map(|p| p.inertia.0).collect();
     bond_time_step(&bonds, &mass, &inertia).unwrap_or((f64::INFINITY, 0))
+}
+
+/// Every group or wall a diagnostic names must exist; plots need the series.
+fn check_output_names(outputs: &[super::OutputSpec], groups: &[String], walls: &[Wall], src: &Source) -> Result<(), ScenarioError> {
+    use super::{OutputSpec, SeriesSpec};
+    let quoted = |names: &mut dyn Iterator<Item = &String>| names.map(|n| format!("\"{n}\"")).collect::<Vec<_>>().join(", ");
+    let group = |name: &String| -> Result<(), ScenarioError> {
+        if groups.contains(name) {
+            return Ok(());
+        }
+        Err(src
+            .error_at(&format!("\"{name}\""), format!("a diagnostic names the group \"{name}\", but no generator has that name"))
+            .with_hint(format!("named generators: {}", quoted(&mut groups.iter().skip(1)))))
+    };
+    let structure = |name: &String| -> Result<(), ScenarioError> {
+        if groups.contains(name) || walls.iter().any(|w| &w.name == name) {
+            return Ok(());
+        }
+        Err(src
+            .error_at(&format!("\"{name}\""), format!("a diagnostic names the structure \"{name}\", which is neither a generator nor a wall"))
+            .with_hint(format!("generators: {}; walls: {}", quoted(&mut groups.iter().skip(1)), quoted(&mut walls.iter().map(|w| &w.name)))))
+    };
+    let mut has_csv = false;
+    for output in outputs {
+        let OutputSpec::Csv { span, series, .. } = output else { continue };
+        has_csv = true;
+        if let Some((a, b)) = span {
+            group(a)?;
+            group(b)?;
+        }
+        for spec in series {
+            match spec {
+                SeriesSpec::Kinetic { group: g, impact } => {
+                    group(g)?;
+                    impact.iter().try_for_each(structure)?;
+                }
+                SeriesSpec::DeadZone { group: g, .. } | SeriesSpec::Cable { group: g, .. } | SeriesSpec::Mesh { group: g } => group(g)?,
+                SeriesSpec::Force { group: g, on, normal, .. } => {
+                    group(g)?;
+                    on.iter().try_for_each(structure)?;
+                    if *normal == DVec3::ZERO {
+                        return Err(src.error_at("normal", "the normal of a Force diagnostic must not be zero"));
+                    }
+                }
+            }
+        }
+    }
+    if !has_csv && outputs.iter().any(|o| matches!(o, OutputSpec::Plots { .. })) {
+        return Err(src.error_at("Plots", "Plots draws the series of a Csv output, and there is none").with_hint("add Csv(file: \"series.csv\", interval: 0.01)"));
+    }
+    Ok(())
 }
 
 fn resolve_materials(specs: &[MaterialSpec], src: &Source) -> Result<MaterialTable, ScenarioError> {

@@ -46,6 +46,8 @@ pub struct WallContacts {
     pub shear: Vec<DVec3>,
     /// Normal force per candidate, N (0 when not touching or not counted).
     pub normal: Vec<f64>,
+    /// Force on the particle per candidate, N (valid where `normal != 0`; for diagnostics).
+    pub force: Vec<DVec3>,
     /// Material of each wall.
     pub wall_material: Vec<u16>,
     reference: Vec<DVec3>,
@@ -115,6 +117,7 @@ impl WallContacts {
         let carried = carry_over(&self.keys, &self.start, &keys, &start);
         self.shear = carried.iter().map(|&k| if k == NEW_PAIR { DVec3::ZERO } else { self.shear[k as usize] }).collect();
         self.normal = vec![0.0; keys.len()];
+        self.force = vec![DVec3::ZERO; keys.len()];
         self.keys = keys;
         self.start = start;
         self.reference = positions.iter().map(|p| p.0).collect();
@@ -192,8 +195,11 @@ pub fn compute_wall_contacts(
     let c = &mut *contacts;
     let (start, keys) = (&c.start, &c.keys);
     // Split the candidate buffers at the fixed particle chunks, so each task owns its piece.
-    let pieces: Vec<(&mut [DVec3], &mut [f64])> =
-        split_by_chunks(&mut c.shear, start).into_iter().zip(split_by_chunks(&mut c.normal, start)).collect();
+    let pieces: Vec<((&mut [DVec3], &mut [f64]), &mut [DVec3])> = split_by_chunks(&mut c.shear, start)
+        .into_iter()
+        .zip(split_by_chunks(&mut c.normal, start))
+        .zip(split_by_chunks(&mut c.force, start))
+        .collect();
     let ctx = WallStep { table: &table, walls: &walls, keys, dt: solver.dt, clip: solver.clip };
     (
         force.bypass_change_detection().par_chunks_mut(CHUNK),
@@ -202,7 +208,7 @@ pub fn compute_wall_contacts(
     )
         .into_par_iter()
         .enumerate()
-        .for_each_init(Vec::<TriangleHit>::new, |hits, (ch, (fs, ts, (shear, normal)))| {
+        .for_each_init(Vec::<TriangleHit>::new, |hits, (ch, (fs, ts, ((shear, normal), forces)))| {
             let base = start[ch * CHUNK] as usize;
             for (q, (f, t)) in fs.iter_mut().zip(ts.iter_mut()).enumerate() {
                 let p = ch * CHUNK + q;
@@ -210,7 +216,8 @@ pub fn compute_wall_contacts(
                 normal[lo..hi].fill(0.0);
                 if motion[p] == Motion::Free && hi > lo {
                     let body = WallBody { x: x[p].0, v: v[p].0, w: w[p].0, r: r[p].0, m: m[p].0, material: mat[p].0 };
-                    let (df, dtq) = ctx.particle(&body, start[p] as usize, &mut shear[lo..hi], &mut normal[lo..hi], hits);
+                    let slots = Slots { shear: &mut shear[lo..hi], normal: &mut normal[lo..hi], force: &mut forces[lo..hi] };
+                    let (df, dtq) = ctx.particle(&body, start[p] as usize, slots, hits);
                     f.0 += df;
                     t.0 += dtq;
                 }
@@ -233,6 +240,13 @@ struct WallBody {
     material: u16,
 }
 
+/// One particle's candidate buffers.
+struct Slots<'a> {
+    shear: &'a mut [DVec3],
+    normal: &'a mut [f64],
+    force: &'a mut [DVec3],
+}
+
 /// What every particle's wall evaluation shares within one step.
 struct WallStep<'a> {
     table: &'a InteractionTable,
@@ -244,16 +258,18 @@ struct WallStep<'a> {
 
 impl WallStep<'_> {
     /// Force and torque on one particle from its candidates `first..first + shear.len()`.
-    fn particle(&self, b: &WallBody, first: usize, shear: &mut [DVec3], normal: &mut [f64], hits: &mut Vec<TriangleHit>) -> (DVec3, DVec3) {
+    fn particle(&self, b: &WallBody, first: usize, slots: Slots, hits: &mut Vec<TriangleHit>) -> (DVec3, DVec3) {
+        let Slots { shear, normal, force: forces } = slots;
         let (mut force, mut torque) = (DVec3::ZERO, DVec3::ZERO);
-        let mut apply = |n: DVec3, delta_n: f64, wall: &Wall, shear: &mut DVec3, normal: &mut f64| {
+        let mut apply = |n: DVec3, delta_n: f64, wall: &Wall, slot: usize, shear: &mut [DVec3], normal: &mut [f64]| {
             let arm = b.r - 0.5 * delta_n;
             let v_rel = wall.velocity - b.v - (arm * b.w).cross(n);
             let point = ContactPoint { n, delta_n, r_star: b.r, m_star: b.m, v_rel };
-            let res = hertz_mindlin(self.table.get(b.material, wall.material), &point, self.clip, shear, self.dt);
+            let res = hertz_mindlin(self.table.get(b.material, wall.material), &point, self.clip, &mut shear[slot], self.dt);
             force += res.force_on_i;
             torque += arm * n.cross(res.force_on_i);
-            *normal = if res.normal == 0.0 { f64::MIN_POSITIVE } else { res.normal };
+            normal[slot] = if res.normal == 0.0 { f64::MIN_POSITIVE } else { res.normal };
+            forces[slot] = res.force_on_i;
         };
         let mut k = 0;
         while k < shear.len() {
@@ -276,14 +292,14 @@ impl WallStep<'_> {
                     for h in hits.iter().filter(|h| h.counts) {
                         let face_n = mesh.face_normal(h.triangle);
                         if let Some((n, delta)) = toward(h.point, b.x, b.r, face_n) {
-                            apply(n, delta, wall, &mut shear[h.slot], &mut normal[h.slot]);
+                            apply(n, delta, wall, h.slot, shear, normal);
                         }
                     }
                     k = end;
                 }
                 shape => {
                     if let Some((n, delta)) = plane_or_rectangle_contact(shape, offset, b.x, b.r) {
-                        apply(n, delta, wall, &mut shear[k], &mut normal[k]);
+                        apply(n, delta, wall, k, shear, normal);
                     }
                     k += 1;
                 }

@@ -1,0 +1,175 @@
+//! The table every diagnostic writes its columns into: one row per sampling interval,
+//! kept in memory (for the summary and the plots) and streamed to the CSV file.
+
+use bevy_ecs::prelude::*;
+use serde::Serialize;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// One column: a name and its unit ("" for a ratio or a count).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Column {
+    /// Name, e.g. `Cab5_max_tension`.
+    pub name: String,
+    /// SI unit, e.g. `N`.
+    pub unit: &'static str,
+}
+
+impl Column {
+    /// A column of a quantity in `unit`.
+    pub fn new(name: impl Into<String>, unit: &'static str) -> Self {
+        Self { name: name.into(), unit }
+    }
+
+    /// CSV header cell: `name_unit` (`name` alone without a unit).
+    pub fn header(&self) -> String {
+        if self.unit.is_empty() { self.name.clone() } else { format!("{}_{}", self.name, self.unit.replace('²', "2")) }
+    }
+}
+
+/// Peak of one column over a run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Peak {
+    /// Column header (name and unit).
+    pub series: String,
+    /// Largest value.
+    pub max: f64,
+    /// Simulated time of the largest value, s.
+    pub max_time: f64,
+    /// Smallest value.
+    pub min: f64,
+    /// Simulated time of the smallest value, s.
+    pub min_time: f64,
+    /// Value at the last sample.
+    pub last: f64,
+}
+
+/// The run's series (column 0 is the simulated time).
+#[derive(Resource)]
+pub struct SeriesTable {
+    /// Columns, time first.
+    pub columns: Vec<Column>,
+    /// Every sampled row.
+    pub rows: Vec<Vec<f64>>,
+    /// The row being filled in this step.
+    pub current: Vec<f64>,
+    /// Steps between samples.
+    pub interval_steps: u64,
+    /// Step of the last completed row.
+    pub sampled_step: Option<u64>,
+    csv: PathBuf,
+    writer: Option<std::io::BufWriter<std::fs::File>>,
+    /// Folder for PNG plots, if asked for.
+    pub plot_dir: Option<PathBuf>,
+}
+
+impl SeriesTable {
+    /// An empty table writing `csv` (opened at the first row, so `flexdem check` never
+    /// touches an earlier run's output).
+    pub fn new(csv: PathBuf, interval_steps: u64) -> Self {
+        Self {
+            columns: vec![Column::new("time", "s")],
+            rows: Vec::new(),
+            current: vec![0.0],
+            interval_steps: interval_steps.max(1),
+            sampled_step: None,
+            csv,
+            writer: None,
+            plot_dir: None,
+        }
+    }
+
+    /// Appends columns; returns the index of the first.
+    pub fn add_columns(&mut self, columns: Vec<Column>) -> usize {
+        let first = self.columns.len();
+        self.current.resize(first + columns.len(), f64::NAN);
+        self.columns.extend(columns);
+        first
+    }
+
+    /// Index of a column by its header, e.g. `Cab5_max_tension_N`.
+    pub fn column(&self, header: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c.header() == header)
+    }
+
+    /// (time, value) of one column over the run.
+    pub fn series(&self, column: usize) -> Vec<(f64, f64)> {
+        self.rows.iter().map(|r| (r[0], r[column])).collect()
+    }
+
+    /// Completes the current row: keeps it and writes it to the CSV.
+    pub fn commit(&mut self, step: u64) -> std::io::Result<()> {
+        self.rows.push(self.current.clone());
+        self.sampled_step = Some(step);
+        if self.writer.is_none() {
+            if let Some(dir) = self.csv.parent() {
+                std::fs::create_dir_all(dir)?;
+            }
+            let mut w = std::io::BufWriter::new(std::fs::File::create(&self.csv)?);
+            writeln!(w, "{}", self.columns.iter().map(Column::header).collect::<Vec<_>>().join(","))?;
+            self.writer = Some(w);
+        }
+        let w = self.writer.as_mut().expect("opened above");
+        let cells: Vec<String> = self.current.iter().map(|v| format!("{v:.9e}")).collect();
+        writeln!(w, "{}", cells.join(","))
+    }
+
+    /// Peak of every column but time.
+    pub fn peaks(&self) -> Vec<Peak> {
+        (1..self.columns.len())
+            .map(|c| {
+                let mut p = Peak { series: self.columns[c].header(), max: f64::NAN, max_time: 0.0, min: f64::NAN, min_time: 0.0, last: f64::NAN };
+                for r in &self.rows {
+                    let v = r[c];
+                    if v.is_nan() {
+                        continue;
+                    }
+                    if !(v <= p.max) {
+                        (p.max, p.max_time) = (v, r[0]);
+                    }
+                    if !(v >= p.min) {
+                        (p.min, p.min_time) = (v, r[0]);
+                    }
+                    p.last = v;
+                }
+                p
+            })
+            .collect()
+    }
+
+    /// Flushes the CSV and writes the summary (`<csv stem>.summary.ron`) and the plots.
+    pub fn finish(&mut self, scenario: &str) -> Result<Vec<PathBuf>, String> {
+        let mut written = Vec::new();
+        if let Some(w) = self.writer.as_mut() {
+            w.flush().map_err(|e| format!("cannot write {}: {e}", self.csv.display()))?;
+            written.push(self.csv.clone());
+        }
+        if self.rows.is_empty() {
+            return Ok(written);
+        }
+        #[derive(Serialize)]
+        struct Summary<'a> {
+            scenario: &'a str,
+            samples: usize,
+            end_time: f64,
+            series: Vec<Peak>,
+        }
+        let end_time = self.rows.last().map_or(0.0, |r| r[0]);
+        let summary = Summary { scenario, samples: self.rows.len(), end_time, series: self.peaks() };
+        let text = ron::ser::to_string_pretty(&summary, ron::ser::PrettyConfig::default()).map_err(|e| e.to_string())?;
+        let path = self.csv.with_extension("summary.ron");
+        std::fs::write(&path, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        written.push(path);
+        if let Some(dir) = &self.plot_dir {
+            std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            for (c, col) in self.columns.iter().enumerate().skip(1) {
+                let path = dir.join(format!("{}.png", col.name));
+                let y = if col.unit.is_empty() { col.name.clone() } else { format!("{} ({})", col.name, col.unit) };
+                let curve = crate::plot::Curve { label: "", points: self.series(c) };
+                crate::plot::line_plot(&path, &format!("{scenario}: {}", col.name), "time (s)", &y, &[curve])?;
+                written.push(path);
+            }
+        }
+        Ok(written)
+    }
+}

@@ -1,0 +1,122 @@
+//! Tension in named bonded structures: per cable the largest bond tension, the force at
+//! each anchor and the deflection of its mid-point; per mesh the largest bond tension and
+//! where it is.
+
+use super::{groups_by_id, positions_by_id, Column, Diagnostic};
+use crate::bond::parallel_bond::bond_action;
+use crate::bond::{Bond, BondState};
+use crate::components::*;
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+
+/// Motion of every particle, by id.
+fn fixed_by_id(world: &mut World) -> Vec<bool> {
+    let mut q = world.query_filtered::<(&ParticleId, &Motion), With<Particle>>();
+    let mut f = vec![false; q.iter(world).len()];
+    for (id, m) in q.iter(world) {
+        f[id.0 as usize] = *m == Motion::Fixed;
+    }
+    f
+}
+
+/// The ends and the mid-point of a cable, fixed at its first sample.
+struct CableShape {
+    start: DVec3,
+    end: DVec3,
+    mid_id: usize,
+    mid_initial: DVec3,
+}
+
+/// One cable: the largest tension −F_n over its bonds (including those to its anchors, not
+/// those to a mesh), the magnitude of the force its anchor bonds exert on the fixed
+/// particles at each end (a bond with one fixed particle belongs to the nearer end), and
+/// the mid-point's displacement since the first sample (along `direction`, or its length).
+pub struct CableTension {
+    name: String,
+    group: u16,
+    direction: Option<DVec3>,
+    shape: Option<CableShape>,
+}
+
+impl CableTension {
+    /// The diagnostic of group `group` (named `name`).
+    pub fn new(name: &str, group: u16, direction: Option<DVec3>) -> Self {
+        Self { name: name.to_owned(), group, direction: direction.map(|d| d.normalize()), shape: None }
+    }
+}
+
+impl Diagnostic for CableTension {
+    fn columns(&self) -> Vec<Column> {
+        let n = &self.name;
+        vec![
+            Column::new(format!("{n}_max_tension"), "N"),
+            Column::new(format!("{n}_anchor_start_force"), "N"),
+            Column::new(format!("{n}_anchor_end_force"), "N"),
+            Column::new(format!("{n}_midpoint_deflection"), "m"),
+        ]
+    }
+
+    fn sample(&mut self, world: &mut World) -> Vec<f64> {
+        let groups = groups_by_id(world);
+        let x = positions_by_id(world);
+        let fixed = fixed_by_id(world);
+        let shape = self.shape.get_or_insert_with(|| {
+            let ids: Vec<usize> = (0..groups.len()).filter(|&p| groups[p] == self.group).collect();
+            let (first, last, mid) = (ids[0], ids[ids.len() - 1], ids[ids.len() / 2]);
+            CableShape { start: x[first], end: x[last], mid_id: mid, mid_initial: x[mid] }
+        });
+        let (mut tension, mut anchors) = (0.0f64, [DVec3::ZERO; 2]);
+        let mut q = world.query::<(&Bond, &BondState)>();
+        for (b, s) in q.iter(world) {
+            let (i, j) = (b.i as usize, b.j as usize);
+            let (in_i, in_j) = (groups[i] == self.group, groups[j] == self.group);
+            if !(in_i && (in_j || fixed[j]) || in_j && fixed[i]) {
+                continue;
+            }
+            tension = tension.max(-s.loads.f_n);
+            if fixed[i] != fixed[j] {
+                let on_j = bond_action(&s.loads).force_on_j;
+                let (anchor, force) = if fixed[j] { (j, on_j) } else { (i, -on_j) };
+                let end = (x[anchor].distance_squared(shape.end) < x[anchor].distance_squared(shape.start)) as usize;
+                anchors[end] += force;
+            }
+        }
+        let moved = x[shape.mid_id] - shape.mid_initial;
+        let deflection = self.direction.map_or(moved.length(), |d| moved.dot(d));
+        vec![tension, anchors[0].length(), anchors[1].length(), deflection]
+    }
+}
+
+/// One mesh: the largest tension −F_n over the bonds inside the group, and the centre of
+/// that bond.
+pub struct MeshTension {
+    /// Group name (column prefix).
+    pub name: String,
+    /// Group index.
+    pub group: u16,
+}
+
+impl Diagnostic for MeshTension {
+    fn columns(&self) -> Vec<Column> {
+        let n = &self.name;
+        ["x", "y", "z"].iter().fold(vec![Column::new(format!("{n}_max_tension"), "N")], |mut c, axis| {
+            c.push(Column::new(format!("{n}_max_tension_{axis}"), "m"));
+            c
+        })
+    }
+
+    fn sample(&mut self, world: &mut World) -> Vec<f64> {
+        let groups = groups_by_id(world);
+        let x = positions_by_id(world);
+        let mut best = (f64::NEG_INFINITY, DVec3::splat(f64::NAN));
+        let mut q = world.query::<(&Bond, &BondState)>();
+        for (b, s) in q.iter(world) {
+            let (i, j) = (b.i as usize, b.j as usize);
+            if groups[i] == self.group && groups[j] == self.group && -s.loads.f_n > best.0 {
+                best = (-s.loads.f_n, 0.5 * (x[i] + x[j]));
+            }
+        }
+        let tension = if best.0.is_finite() { best.0.max(0.0) } else { f64::NAN };
+        vec![tension, best.1.x, best.1.y, best.1.z]
+    }
+}

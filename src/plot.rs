@@ -1,0 +1,87 @@
+//! PNG line plots of time series, in the style of the study's figures: time on x, one
+//! quantity per figure with its unit, several runs on the same axes when compared.
+//!
+//! Text is drawn with the bundled DejaVu Sans (assets/fonts), so no system font library
+//! is needed.
+
+use plotters::prelude::*;
+use std::path::Path;
+
+/// One curve: a legend label and its (x, y) points.
+pub struct Curve<'a> {
+    /// Legend text (empty: no legend).
+    pub label: &'a str,
+    /// Points in x order.
+    pub points: Vec<(f64, f64)>,
+}
+
+const FONT: &str = "sans-serif";
+const PALETTE: [RGBColor; 5] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(148, 103, 189), RGBColor(255, 127, 14)];
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let bytes: &'static [u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+        plotters::style::register_font(FONT, FontStyle::Normal, bytes).unwrap_or_else(|_| panic!("the bundled font is a valid TTF"));
+    });
+}
+
+/// Axis range with a little margin; a flat series gets a unit-wide band.
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = if hi > lo { 0.05 * (hi - lo) } else { 0.5 * lo.abs().max(1.0) };
+    (lo - pad, hi + pad)
+}
+
+/// Tick label: plain for moderate magnitudes, scientific otherwise.
+fn tick(v: &f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-2..1e5).contains(&a) { format!("{v:.2e}") } else { format!("{}", (v * 1e4).round() / 1e4) }
+}
+
+/// Writes a 900 × 560 PNG with the curves; the error says which file could not be written.
+pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve]) -> Result<(), String> {
+    register_font();
+    let fail = |e: &dyn std::fmt::Display| format!("cannot draw {}: {e}", path.display());
+    let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(&e))?;
+    let x = range(curves.iter().flat_map(|c| c.points.iter().map(|p| p.0)));
+    let y = range(curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)));
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, (FONT, 24))
+        .margin(14)
+        .x_label_area_size(48)
+        .y_label_area_size(86)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)
+        .map_err(|e| fail(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 18))
+        .y_label_formatter(&tick)
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| fail(&e))?;
+    for (k, curve) in curves.iter().enumerate() {
+        let color = PALETTE[k % PALETTE.len()];
+        let series = chart.draw_series(LineSeries::new(curve.points.iter().copied(), color.stroke_width(2))).map_err(|e| fail(&e))?;
+        if !curve.label.is_empty() {
+            series.label(curve.label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+        }
+    }
+    if curves.iter().any(|c| !c.label.is_empty()) {
+        chart
+            .configure_series_labels()
+            .label_font((FONT, 16))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| fail(&e))?;
+    }
+    root.present().map_err(|e| fail(&e))
+}
