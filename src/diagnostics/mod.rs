@@ -287,7 +287,11 @@ impl Plugin for DiagnosticsPlugin {
         });
         let count = diagnostics.len();
         for (slot, mut d) in diagnostics.into_iter().enumerate() {
-            let first = table.add_columns(d.columns());
+            let columns = d.columns();
+            if let Some(twice) = columns.iter().find(|c| table.column(&c.header()).is_some()) {
+                return Err(format!("two diagnostics write the series \"{}\": each group or name may appear once per kind", twice.header()));
+            }
+            let first = table.add_columns(columns);
             let system = move |world: &mut World| {
                 let values = d.sample(world);
                 world.resource_mut::<SeriesTable>().current[first..first + values.len()].copy_from_slice(&values);

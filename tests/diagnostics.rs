@@ -1,0 +1,152 @@
+//! Diagnostics checked on scenes where their value is known in closed form: W_k of a
+//! sphere sliding on a rough plane, the force under a resting column, the tension in a
+//! hanging chain, F_m of a pile at rest; and the summary and plots a run writes.
+
+mod common;
+use flexdem::diagnostics::SeriesTable;
+use flexdem::Simulation;
+
+/// Runs a scenario to its end with its outputs in a fresh temporary folder.
+fn run(name: &str, ron: &str) -> (Simulation, std::path::PathBuf) {
+    let dir = std::env::temp_dir().join(format!("flexdem-diagnostics-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut scene = common::scene(ron);
+    scene.out_dir = dir.clone();
+    let mut sim = Simulation::new(&scene).unwrap();
+    let steps = sim.total_steps;
+    sim.run_steps(steps, |_| {}).unwrap();
+    (sim, dir)
+}
+
+/// (time, value) of a column.
+fn series(sim: &Simulation, header: &str) -> Vec<(f64, f64)> {
+    let table = sim.world.resource::<SeriesTable>();
+    let c = table.column(header).unwrap_or_else(|| panic!("no column {header}"));
+    table.series(c)
+}
+
+const ROCK: &str = "materials: [(name: \"rock\", density: 2500, shear_modulus: 1e9, poisson: 0.25)],
+    interactions: [(between: (\"rock\", \"rock\"), friction: 0.3, restitution: 0.5)]";
+
+/// A sphere launched at v0 along a plane with friction μ slides with deceleration μg while
+/// friction spins it up (ω R = 5/2 μ g t), until it rolls at 5/7 v0 at t* = 2 v0 / (7 μ g):
+/// E(t) = ½ m (v0 − μ g t)² + 5/4 m (μ g t)², then 5/14 m v0². W_k = E(t)/E(t1), t1 the first
+/// sample (no impact target). Tolerance 0.5 %: the contact's elastic tangential spring makes
+/// the stick-to-slip start and the final sticking a few tangential periods (~1e-4 s) late.
+#[test]
+fn w_k_of_a_sphere_sliding_on_a_rough_plane_follows_the_analytic_decay() {
+    let (sim, _) = run(
+        "sliding",
+        &format!(
+            "(name: \"sliding\", solver: (dt: RayleighFraction(0.2), duration: 0.3, gravity: (0, 0, -9.81)), {ROCK},
+              generators: [(name: \"ball\", material: \"rock\", velocity: (2, 0, 0),
+                            layout: List([(position: (0, 0, 0.05), radius: 0.05)]))],
+              walls: [(name: \"plane\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))],
+              outputs: [Csv(file: \"s.csv\", interval: 0.01, series: [Kinetic(group: \"ball\")])])"
+        ),
+    );
+    let (v0, mu, g) = (2.0, 0.3, 9.81);
+    let t_star = 2.0 * v0 / (7.0 * mu * g);
+    let energy = |t: f64| {
+        if t < t_star { 0.5 * (v0 - mu * g * t).powi(2) + 1.25 * (mu * g * t).powi(2) } else { 5.0 / 14.0 * v0 * v0 } // per unit mass
+    };
+    let w_k = series(&sim, "ball_W_k");
+    let t1 = w_k[0].0;
+    let mut worst: f64 = 0.0;
+    for &(t, w) in &w_k {
+        let expected = energy(t) / energy(t1);
+        worst = worst.max((w / expected - 1.0).abs());
+    }
+    println!("worst relative error of W_k over {} samples: {worst:.2e}", w_k.len());
+    assert!(worst < 5e-3, "W_k deviates by {worst:.3e} from the sliding-then-rolling law");
+    let last = w_k.last().unwrap();
+    assert!(last.0 > t_star + 0.05, "the run covers the rolling phase");
+}
+
+/// Five spheres stacked on a floor, settled by global damping: the floor carries their
+/// weight exactly (damping acts on velocity, which is zero at rest). Tolerance 1e-4.
+#[test]
+fn a_resting_column_loads_the_floor_with_its_weight() {
+    let (sim, _) = run(
+        "column",
+        &format!(
+            "(name: \"column\", solver: (dt: RayleighFraction(0.2), duration: 1.0, gravity: (0, 0, -9.81), damping: 20), {ROCK},
+              generators: [(name: \"column\", material: \"rock\",
+                            layout: Lattice(radius: 0.05, origin: (0, 0, 0.05), spacing: (0.1, 0.1, 0.1), count: (1, 1, 5)))],
+              walls: [(name: \"floor\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))],
+              outputs: [Csv(file: \"c.csv\", interval: 0.05, series: [
+                  Force(name: \"floor\", group: \"column\", on: [\"floor\"], normal: (0, 0, -1), area_cell: 0.1)])])"
+        ),
+    );
+    let weight = 5.0 * 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.05f64.powi(3) * 9.81;
+    let (_, normal) = *series(&sim, "floor_normal_force_N").last().unwrap();
+    let (_, total) = *series(&sim, "floor_force_N").last().unwrap();
+    let (_, area) = *series(&sim, "floor_loaded_area_m2").last().unwrap();
+    println!("floor force {normal:.6} N (total {total:.6}) vs weight {weight:.6} N, area {area}");
+    assert!((normal / weight - 1.0).abs() < 1e-4, "normal force {normal} vs weight {weight}");
+    assert!((total / weight - 1.0).abs() < 1e-4);
+    assert!((area - 0.01).abs() < 1e-12, "one contact: one 0.1 m cell");
+}
+
+/// A chain of bonded spheres hanging from a fixed sphere, settled by damping: the anchor
+/// carries the weight of the whole chain, and the largest bond tension (the top bond, the
+/// anchor's) equals it too. Tolerance 1e-4.
+#[test]
+fn a_hanging_chain_pulls_its_anchor_with_its_weight() {
+    let (sim, _) = run(
+        "chain",
+        "(name: \"chain\", solver: (dt: Fixed(2e-6), duration: 0.4, gravity: (0, 0, -9.81), damping: 50),
+          materials: [(name: \"cable\", density: 5500, shear_modulus: 3e10, poisson: 0.15)],
+          interactions: [(between: (\"cable\", \"cable\"), friction: 0.5, restitution: 0.1)],
+          bond_types: [(name: \"cable\", s_n: 8e10, s_t: 5e10), (name: \"clamp\", s_n: 4e11, s_t: 2.5e11)],
+          auto_bonds: [(between: (\"cable\", \"cable\"), contact_radius: 0.021, bond: \"clamp\")],
+          generators: [
+            (name: \"anchor\", material: \"cable\", motion: Fixed, layout: List([(position: (0, 0, 1.0), radius: 0.02)])),
+            (name: \"chain\", material: \"cable\", layout: Cable(points: [(0, 0, 0.96), (0, 0, 0.2)], radius: 0.02, bond: \"cable\")),
+          ],
+          outputs: [Csv(file: \"h.csv\", interval: 0.01, series: [Cable(group: \"chain\", direction: (0, 0, 1))])])",
+    );
+    let n = (0.76f64 / 0.04).round() + 1.0;
+    let weight = n * 5500.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.02f64.powi(3) * 9.81;
+    let (_, anchor) = *series(&sim, "chain_anchor_start_force_N").last().unwrap();
+    let (_, free_end) = *series(&sim, "chain_anchor_end_force_N").last().unwrap();
+    let (_, tension) = *series(&sim, "chain_max_tension_N").last().unwrap();
+    let (_, sag) = *series(&sim, "chain_midpoint_deflection_m").last().unwrap();
+    println!("{n} spheres: anchor {anchor:.6} N, top tension {tension:.6} N, weight {weight:.6} N, mid-point moved {sag:.3e} m");
+    assert!((anchor / weight - 1.0).abs() < 1e-4, "anchor force {anchor} vs weight {weight}");
+    assert!((tension / weight - 1.0).abs() < 1e-4, "top tension {tension} vs weight {weight}");
+    assert_eq!(free_end, 0.0, "the lower end hangs free");
+    assert!(sag < 0.0, "the mid-point moved down as the chain stretched");
+}
+
+/// A pile settled in a box comes to rest: every particle is in the dead zone, F_m = 1
+/// (exactly: a count). Also the summary and plots the run writes.
+#[test]
+fn a_pile_at_rest_is_all_dead_zone() {
+    let (sim, dir) = run(
+        "pile",
+        &format!(
+            "(name: \"pile\", solver: (dt: RayleighFraction(0.2), duration: 1.5, gravity: (0, 0, -9.81), damping: 5), {ROCK},
+              generators: [(name: \"pile\", material: \"rock\",
+                            layout: RandomBox(radius_min: 0.02, radius_max: 0.03, count: 60, min: (0, 0, 0), max: (0.2, 0.2, 0.6), seed: 3))],
+              walls: [(name: \"floor\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1))),
+                      (name: \"x0\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (1, 0, 0))),
+                      (name: \"x1\", material: \"rock\", shape: Plane(point: (0.2, 0, 0), normal: (-1, 0, 0))),
+                      (name: \"y0\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 1, 0))),
+                      (name: \"y1\", material: \"rock\", shape: Plane(point: (0, 0.2, 0), normal: (0, -1, 0)))],
+              outputs: [Csv(file: \"p.csv\", interval: 0.05, series: [
+                  DeadZone(group: \"pile\", min: (0, 0, 0), max: (0.2, 0.2, 1), rest_speed: 0.01),
+              ]), Plots(dir: \"plots\")])"
+        ),
+    );
+    let f_m = series(&sim, "pile_F_m");
+    assert!(f_m[0].1 < 0.5, "falling at first: F_m = {}", f_m[0].1);
+    assert_eq!(f_m.last().unwrap().1, 1.0, "at rest in the zone: F_m = 1");
+    let mut sim = sim;
+    let files = sim.finish("pile").unwrap();
+    assert!(files.iter().any(|f| f.ends_with("p.summary.ron")));
+    let summary = std::fs::read_to_string(dir.join("p.summary.ron")).unwrap();
+    assert!(summary.contains("series: \"pile_F_m\"") && summary.contains("max: 1.0"), "{summary}");
+    let png = std::fs::read(dir.join("plots/pile_F_m.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+}
