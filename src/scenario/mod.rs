@@ -237,9 +237,17 @@ pub enum Layout {
         spacing: Option<f64>,
         /// Bond type name.
         bond: String,
+        /// Length of the edge at v = extent.1, m, centred above the edge at v = 0 (default
+        /// extent.0: a parallelogram; larger: a trapezoid widening upwards, as a net in a
+        /// channel with sloping banks).
+        #[serde(default, deserialize_with = "positive_opt")]
+        top_width: Option<f64>,
         /// Motion of the spheres on the outer rim (default: the generator's).
         #[serde(default)]
         rim: Option<crate::components::Motion>,
+        /// Which edges `rim` applies to (default: all four).
+        #[serde(default)]
+        rim_edges: RimEdges,
     },
 }
 
@@ -411,6 +419,17 @@ pub enum OutputSpec {
         #[serde(default, deserialize_with = "positive_opt")]
         max_tension: Option<f64>,
     },
+}
+
+/// Edges of a net that its `rim` motion applies to.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+pub enum RimEdges {
+    /// The whole outer rim.
+    #[default]
+    All,
+    /// Only the two sides (the ends of the wires along u): a net hung between two banks,
+    /// its top and bottom edges left to the cables.
+    Sides,
 }
 
 /// A diagnostic of the `Csv` output's `series` list. Groups are generator names; a

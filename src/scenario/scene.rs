@@ -132,7 +132,7 @@ impl Scene {
                     }
                     generators::ring(*center, *axis, *ring_radius, *radius, *count)
                 }
-                Layout::Net { origin, u, v, extent, opening, radius, spacing, bond, rim: rim_motion } => {
+                Layout::Net { origin, u, v, extent, opening, radius, spacing, bond, top_width, rim: rim_motion, rim_edges } => {
                     let spacing = spacing.unwrap_or(2.0 * radius);
                     let ratio = opening / spacing;
                     if (ratio - ratio.round()).abs() > 1e-6 || ratio.round() < 1.0 {
@@ -147,8 +147,10 @@ impl Scene {
                         return Err(src.error_at("Net", "the net directions u and v must be non-zero and not parallel"));
                     }
                     bond_kind = bond_types.index(bond, src)?;
-                    let (placed, bonds, on_rim) = generators::net(*origin, u.normalize(), v.normalize(), *extent, *opening, spacing, *radius);
+                    let top = top_width.unwrap_or(extent.0);
+                    let (placed, bonds, edges) = generators::net(*origin, u.normalize(), v.normalize(), *extent, top, *opening, spacing, *radius);
                     pairs = bonds;
+                    let on_rim = edges.iter().map(|&(side, end)| side || (end && *rim_edges == super::RimEdges::All)).collect();
                     rim = rim_motion.map(|m| (on_rim, m));
                     placed
                 }

@@ -52,40 +52,53 @@ pub fn cable(points: &[DVec3], radius: f64, spacing: f64) -> (Vec<Placed>, Vec<(
     (out, bonds)
 }
 
-/// A net: wires along the unit directions `u` and `v` from `origin`, one every `opening`
-/// across an `extent` (lengths along u and v), each wire a chain of spheres at `spacing`
-/// that share the sphere where two wires cross. `opening` must be a whole multiple of
-/// `spacing` (checked by the caller). Returns the spheres, the bonds along the wires, and
-/// which spheres lie on the outer rim.
-pub fn net(origin: DVec3, u: DVec3, v: DVec3, extent: (f64, f64), opening: f64, spacing: f64, radius: f64) -> (Vec<Placed>, Vec<(u32, u32)>, Vec<bool>) {
+/// A net of wires: spheres along wires parallel to `u` and `v`, `opening` apart, bonded
+/// to their neighbours along each wire, sharing the sphere where two wires cross. The net
+/// is the trapezoid with the edge `origin` + [0, extent.0] u at v = 0 and, at v = extent.1,
+/// an edge `top_width` long centred above it (a parallelogram when `top_width` is
+/// extent.0). `opening` must be a whole multiple of `spacing` (checked by the caller).
+/// Returns the spheres, the bonds along the wires, and for each sphere whether it lies on
+/// a side edge (the ends of the wires along u, and the ends of wires along v on a slanted
+/// side) and whether on the bottom or top edge.
+pub fn net(origin: DVec3, u: DVec3, v: DVec3, extent: (f64, f64), top_width: f64, opening: f64, spacing: f64, radius: f64) -> (Vec<Placed>, Vec<(u32, u32)>, Vec<(bool, bool)>) {
     let per_opening = (opening / spacing).round() as i64;
-    let n_u = (extent.0 / spacing).round() as i64; // sphere steps along u
+    let n_u = (extent.0 / spacing).round() as i64; // sphere steps along u at v = 0
     let n_v = (extent.1 / spacing).round() as i64;
+    // Each side leans out by `lean` steps along u per step along v.
+    let lean = 0.5 * (top_width - extent.0) / spacing / n_v as f64;
+    let eps = 1e-9;
+    let lo = |b: i64| (-lean * b as f64 - eps).ceil() as i64;
+    let hi = |b: i64| (n_u as f64 + lean * b as f64 + eps).floor() as i64;
     let mut index: FxHashMap<(i64, i64), u32> = FxHashMap::default();
     let mut spheres = Vec::new();
-    let mut rim = Vec::new();
-    let mut node = |a: i64, b: i64, spheres: &mut Vec<Placed>, rim: &mut Vec<bool>| -> u32 {
+    let mut edges = Vec::new();
+    let mut node = |a: i64, b: i64, spheres: &mut Vec<Placed>, edges: &mut Vec<(bool, bool)>| -> u32 {
         *index.entry((a, b)).or_insert_with(|| {
             spheres.push(Placed::at(origin + u * (a as f64 * spacing) + v * (b as f64 * spacing), radius));
-            rim.push(a == 0 || b == 0 || a == n_u || b == n_v);
+            edges.push((a == lo(b) || a == hi(b), b == 0 || b == n_v));
             (spheres.len() - 1) as u32
         })
     };
     let mut bonds = Vec::new();
-    // Wires along u at b = 0, per_opening, ...; wires along v at a = 0, per_opening, ...
+    // Wires along u at b = 0, per_opening, ...; wires along v at a = 0, ±per_opening, ...
     for b in (0..=n_v).step_by(per_opening as usize) {
-        for a in 0..n_u {
-            let (p, q) = (node(a, b, &mut spheres, &mut rim), node(a + 1, b, &mut spheres, &mut rim));
+        for a in lo(b)..hi(b) {
+            let (p, q) = (node(a, b, &mut spheres, &mut edges), node(a + 1, b, &mut spheres, &mut edges));
             bonds.push((p, q));
         }
     }
-    for a in (0..=n_u).step_by(per_opening as usize) {
+    let reach = lo(n_v).min(0).abs().max(hi(n_v) - n_u);
+    let first_wire = -(reach / per_opening) * per_opening;
+    for a in (first_wire..=n_u + reach).step_by(per_opening as usize) {
+        let inside = |b: i64| lo(b) <= a && a <= hi(b);
         for b in 0..n_v {
-            let (p, q) = (node(a, b, &mut spheres, &mut rim), node(a, b + 1, &mut spheres, &mut rim));
-            bonds.push((p, q));
+            if inside(b) && inside(b + 1) {
+                let (p, q) = (node(a, b, &mut spheres, &mut edges), node(a, b + 1, &mut spheres, &mut edges));
+                bonds.push((p, q));
+            }
         }
     }
-    (spheres, bonds, rim)
+    (spheres, bonds, edges)
 }
 
 /// `count` spheres evenly on a circle of radius `ring_radius` about `center`, in the plane
@@ -183,14 +196,36 @@ mod tests {
 
     #[test]
     fn net_of_touching_spheres_is_a_grid() {
-        let (p, b, rim) = net(DVec3::ZERO, DVec3::X, DVec3::Y, (1.98, 1.98), 0.02, 0.02, 0.01);
+        let (p, b, edges) = net(DVec3::ZERO, DVec3::X, DVec3::Y, (1.98, 1.98), 1.98, 0.02, 0.02, 0.01);
         assert_eq!(p.len(), 10_000);
         assert_eq!(b.len(), 19_800);
-        assert_eq!(rim.iter().filter(|r| **r).count(), 396);
+        assert_eq!(edges.iter().filter(|(side, end)| *side || *end).count(), 396);
+        assert_eq!(edges.iter().filter(|(side, _)| *side).count(), 200);
         // A 0.3 m opening of 0.02 m spheres: 2 × 2 cells of 15 steps share their crossings.
-        let (p, b, _) = net(DVec3::ZERO, DVec3::X, DVec3::Z, (0.6, 0.6), 0.3, 0.02, 0.01);
+        let (p, b, _) = net(DVec3::ZERO, DVec3::X, DVec3::Z, (0.6, 0.6), 0.6, 0.3, 0.02, 0.01);
         assert_eq!(b.len(), 2 * 3 * 30);
         assert_eq!(p.len(), 3 * 31 + 3 * 31 - 9);
+    }
+
+    #[test]
+    fn trapezoidal_net_widens_to_its_top_width() {
+        // 0.6 m at the bottom, 1.2 m at the top 0.6 m higher: each side leans 0.3 m.
+        let (p, b, edges) = net(DVec3::ZERO, DVec3::X, DVec3::Z, (0.6, 0.6), 1.2, 0.3, 0.02, 0.01);
+        let (lo, hi) = p.iter().fold((f64::MAX, f64::MIN), |(lo, hi), s| (lo.min(s.position.x), hi.max(s.position.x)));
+        assert!((lo + 0.3).abs() < 1e-12 && (hi - 0.9).abs() < 1e-12, "top edge from −0.3 to 0.9: {lo} {hi}");
+        for s in &p {
+            let half = 0.3 + 0.5 * s.position.z + 1e-9; // half-width at height z about x = 0.3
+            assert!((s.position.x - 0.3).abs() <= half, "{:?} outside the trapezoid", s.position);
+        }
+        // Wires along x at z = 0, 0.3, 0.6 (the middle one on whole steps: −0.14 … 0.74) and
+        // along z at x = 0, 0.3, 0.6 (those at −0.3 and 0.9 only touch the top corners).
+        let along_x = 30 + 44 + 60;
+        assert_eq!(b.len() - along_x, 3 * 30);
+        for (k, s) in p.iter().enumerate() {
+            let half = 0.3 + 0.5 * s.position.z;
+            let at_side = ((s.position.x - 0.3).abs() - half).abs() < 0.02;
+            assert!(!edges[k].0 || at_side, "side flag only at the slanted sides: {:?}", s.position);
+        }
     }
 
     #[test]
