@@ -9,6 +9,7 @@
 pub mod energy;
 pub mod kinetic;
 pub mod dead_zone;
+pub mod front;
 pub mod series;
 pub mod structure_force;
 pub mod tension;
@@ -217,6 +218,9 @@ fn build_diagnostic(spec: &SeriesSpec, scene: &Scene) -> Result<Box<dyn Diagnost
         SeriesSpec::DeadZone { group, min, max, rest_speed } => {
             Box::new(dead_zone::DeadZone { name: group.clone(), group: group_index(scene, group)?, min: *min, max: *max, rest_speed: *rest_speed })
         }
+        SeriesSpec::Front { group, direction } => {
+            Box::new(front::Front { name: group.clone(), group: group_index(scene, group)?, direction: direction.normalize() })
+        }
         SeriesSpec::Cable { group, direction } => Box::new(tension::CableTension::new(group, group_index(scene, group)?, *direction)),
         SeriesSpec::Mesh { group } => Box::new(tension::MeshTension { name: group.clone(), group: group_index(scene, group)? }),
         SeriesSpec::Force { name, group, on, normal, area_cell } => Box::new(structure_force::StructureForce {
@@ -227,6 +231,11 @@ fn build_diagnostic(spec: &SeriesSpec, scene: &Scene) -> Result<Box<dyn Diagnost
             area_cell: *area_cell,
         }),
     })
+}
+
+/// A diagnostic system's name: its first column (`flexdem check` lists it).
+fn columns_name(table: &SeriesTable, first: usize) -> String {
+    table.columns.get(first).map_or_else(|| "series".to_owned(), |c| c.name.clone())
 }
 
 /// Ordering slots of the Diagnostics stage: one per diagnostic, then the commit.
@@ -292,10 +301,12 @@ impl Plugin for DiagnosticsPlugin {
                 return Err(format!("two diagnostics write the series \"{}\": each group or name may appear once per kind", twice.header()));
             }
             let first = table.add_columns(columns);
-            let system = move |world: &mut World| {
+            let name = format!("diagnostics::{}", columns_name(&table, first));
+            let system = IntoSystem::into_system(move |world: &mut World| {
                 let values = d.sample(world);
                 world.resource_mut::<SeriesTable>().current[first..first + values.len()].copy_from_slice(&values);
-            };
+            })
+            .with_name(name);
             schedule.configure_sets(SeriesSlot(slot).in_set(StepSet::Diagnostics));
             if slot > 0 {
                 schedule.configure_sets(SeriesSlot(slot).after(SeriesSlot(slot - 1)));

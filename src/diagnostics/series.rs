@@ -21,9 +21,10 @@ impl Column {
         Self { name: name.into(), unit }
     }
 
-    /// CSV header cell: `name_unit` (`name` alone without a unit).
+    /// CSV header cell and Rerun entity name: `name_unit` (`name` alone without a unit),
+    /// the unit spelled in ASCII without a slash (`m2`, `m_per_s`).
     pub fn header(&self) -> String {
-        if self.unit.is_empty() { self.name.clone() } else { format!("{}_{}", self.name, self.unit.replace('²', "2")) }
+        if self.unit.is_empty() { self.name.clone() } else { format!("{}_{}", self.name, self.unit.replace('²', "2").replace('/', "_per_")) }
     }
 }
 

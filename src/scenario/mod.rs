@@ -458,6 +458,14 @@ pub enum SeriesSpec {
         #[serde(default = "rest_speed", deserialize_with = "positive")]
         rest_speed: f64,
     },
+    /// How far a group has run along `direction` (its foremost particle), its largest and
+    /// its mean speed.
+    Front {
+        /// Group name.
+        group: String,
+        /// Direction of travel.
+        direction: DVec3,
+    },
     /// Largest bond tension of a cable, the force at each of its anchors and the
     /// displacement of its mid-point (along `direction`, or its length).
     Cable {

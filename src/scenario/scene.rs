@@ -393,6 +393,12 @@ fn check_output_names(outputs: &[super::OutputSpec], groups: &[String], walls: &
                     group(g)?;
                     impact.iter().try_for_each(structure)?;
                 }
+                SeriesSpec::Front { group: g, direction } => {
+                    group(g)?;
+                    if *direction == DVec3::ZERO {
+                        return Err(src.error_at("direction", "the direction of a Front diagnostic must not be zero"));
+                    }
+                }
                 SeriesSpec::DeadZone { group: g, .. } | SeriesSpec::Cable { group: g, .. } | SeriesSpec::Mesh { group: g } => group(g)?,
                 SeriesSpec::Force { group: g, on, normal, .. } => {
                     group(g)?;
