@@ -1,5 +1,5 @@
 //! Particle–particle contacts and rolling friction. Plugins: [`ParticleContactPlugin`],
-//! [`RollingFrictionPlugin`]. The law itself is in [`hertz_mindlin`].
+//! [`RollingFrictionPlugin`] (a flag the particle and wall contact passes read). The law itself is in [`hertz_mindlin`].
 //!
 //! Forces are deterministic for any thread count: pairs are grouped by their first
 //! particle, so one pass over particles evaluates each pair once, adds its share to the
@@ -29,6 +29,8 @@ pub struct PairOutput {
     pub force: DVec3,
     /// Torque on the second particle, N·m.
     pub torque_second: DVec3,
+    /// μ_r F_n of the pair, N (the second particle's rolling-friction load).
+    pub rolling: f64,
 }
 
 /// Per-pair state, aligned with [`NeighborList::pairs`].
@@ -72,6 +74,7 @@ pub fn compute_pair_contacts(
     mut contacts: ResMut<PairContacts>,
     table: Res<InteractionTable>,
     solver: Res<SolverParams>,
+    rolling: Option<Res<RollingFriction>>,
     mut particles: ForceQuery,
 ) {
     let Some((x, v, w, r, m, mat, motion, mut force, mut torque)) =
@@ -79,6 +82,7 @@ pub fn compute_pair_contacts(
     else {
         return;
     };
+    let rolling = rolling.is_some();
     let contacts = &mut *contacts;
     contacts.follow(&list);
     let (dt, clip) = (solver.dt, solver.clip);
@@ -98,7 +102,7 @@ pub fn compute_pair_contacts(
                 let i = c * CHUNK + q;
                 let (xi, vi, wi, ri) = (x[i].0, v[i].0, w[i].0, r[i].0);
                 let inv_mi = motion[i].inverse_mass(m[i].0);
-                let (mut fi, mut ti) = (DVec3::ZERO, DVec3::ZERO);
+                let (mut fi, mut ti, mut rolling_load) = (DVec3::ZERO, DVec3::ZERO, 0.0);
                 for k in starts[i] as usize..starts[i + 1] as usize {
                     let (j, slot) = (list.pairs[k][1] as usize, k - base);
                     let normal = &mut normals[slot];
@@ -121,12 +125,18 @@ pub fn compute_pair_contacts(
                     let (arm_i, arm_j) = (ri - 0.5 * delta_n, rj - 0.5 * delta_n);
                     let v_rel = v[j].0 - vi - (arm_j * w[j].0 + arm_i * wi).cross(n);
                     let point = ContactPoint { n, delta_n, r_star: ri * rj / (ri + rj), m_star: 1.0 / (inv_mi + inv_mj), v_rel };
-                    let res = hertz_mindlin(table.get(mat[i].0, mat[j].0), &point, clip, &mut shears[slot], dt);
+                    let coefficients = table.get(mat[i].0, mat[j].0);
+                    let res = hertz_mindlin(coefficients, &point, clip, &mut shears[slot], dt);
                     let n_cross_f = n.cross(res.force_on_i);
+                    let rolling = coefficients.rolling_friction * res.normal.max(0.0);
                     fi += res.force_on_i;
                     ti += arm_i * n_cross_f;
-                    outputs[slot] = PairOutput { force: res.force_on_i, torque_second: arm_j * n_cross_f };
+                    rolling_load += rolling;
+                    outputs[slot] = PairOutput { force: res.force_on_i, torque_second: arm_j * n_cross_f, rolling };
                     *normal = if res.normal == 0.0 { f64::MIN_POSITIVE } else { res.normal };
+                }
+                if rolling {
+                    ti += rolling_torque(rolling_load, ri, wi);
                 }
                 f.0 += fi;
                 t.0 += ti;
@@ -134,28 +144,36 @@ pub fn compute_pair_contacts(
         });
 }
 
-/// Adds to every particle the shares of the pairs it is second in, in list order.
+/// Adds to every particle the shares of the pairs it is second in, in list order (and
+/// their rolling friction).
 pub fn gather_pair_forces(
     list: Res<NeighborList>,
     contacts: Res<PairContacts>,
-    mut particles: Query<(&mut Force, &mut Torque), With<Particle>>,
+    rolling: Option<Res<RollingFriction>>,
+    mut particles: Query<(&AngularVelocity, &Radius, &mut Force, &mut Torque), With<Particle>>,
 ) {
-    let Some((mut force, mut torque)) = single_table(particles.contiguous_iter_mut().expect("dense particle table")) else {
+    let Some((w, r, mut force, mut torque)) = single_table(particles.contiguous_iter_mut().expect("dense particle table")) else {
         return;
     };
+    let rolling = rolling.is_some();
     (force.bypass_change_detection().par_chunks_mut(CHUNK), torque.bypass_change_detection().par_chunks_mut(CHUNK))
         .into_par_iter()
         .enumerate()
         .for_each(|(c, (fs, ts))| {
             for (q, (f, t)) in fs.iter_mut().zip(ts).enumerate() {
                 let p = c * CHUNK + q;
+                let mut rolling_load = 0.0;
                 for &k in &list.second[list.second_start[p] as usize..list.second_start[p + 1] as usize] {
                     let k = k as usize;
                     if contacts.normal[k] != 0.0 {
                         let o = &contacts.output[k];
                         f.0 -= o.force;
                         t.0 += o.torque_second;
+                        rolling_load += o.rolling;
                     }
+                }
+                if rolling {
+                    t.0 += rolling_torque(rolling_load, r[p].0, w[p].0);
                 }
             }
         });
@@ -178,46 +196,18 @@ impl Plugin for ParticleContactPlugin {
     }
 }
 
-/// EDEM's constant directional torque: τ_i = −μ_r F_n R_i ω̂_i per contact (PHYSICS.md §1).
-pub fn apply_rolling_friction(
-    list: Option<Res<NeighborList>>,
-    contacts: Option<Res<PairContacts>>,
-    walls: Option<Res<crate::wall::WallContacts>>,
-    table: Res<InteractionTable>,
-    mut particles: Query<(&AngularVelocity, &Radius, &MaterialIndex, &mut Torque), With<Particle>>,
-) {
-    let Some((w, r, mat, mut torque)) = single_table(particles.contiguous_iter_mut().expect("dense particle table")) else {
-        return;
-    };
-    let walls = walls.as_deref();
-    // Without a second particle there is no neighbour list, only walls.
-    let pairs = match (list.as_deref(), contacts.as_deref()) {
-        (Some(list), Some(contacts)) if list.first_start.len() == w.len() + 1 => Some((list, contacts)),
-        _ => None,
-    };
-    torque.bypass_change_detection().par_chunks_mut(CHUNK).enumerate().for_each(|(c, ts)| {
-        for (q, t) in ts.iter_mut().enumerate() {
-            let p = c * CHUNK + q;
-            let speed = w[p].0.length();
-            if speed == 0.0 {
-                continue;
-            }
-            let mut sum = 0.0;
-            if let Some((list, contacts)) = pairs {
-                let mu_fn = |k: usize, other: usize| table.get(mat[p].0, mat[other].0).rolling_friction * contacts.normal[k].max(0.0);
-                for k in list.first_start[p] as usize..list.first_start[p + 1] as usize {
-                    sum += mu_fn(k, list.pairs[k][1] as usize);
-                }
-                for &k in &list.second[list.second_start[p] as usize..list.second_start[p + 1] as usize] {
-                    sum += mu_fn(k as usize, list.pairs[k as usize][0] as usize);
-                }
-            }
-            if let Some(walls) = walls {
-                sum += walls.rolling_load(p, mat[p].0, &table);
-            }
-            t.0 -= sum * r[p].0 / speed * w[p].0;
-        }
-    });
+/// Marks that the contact passes apply EDEM's rolling friction: each contact adds the
+/// constant directional torque τ_i = −μ_r F_n R_i ω̂_i (PHYSICS.md §1). It is summed where
+/// the contact is evaluated (one pass, no second walk over the neighbour list).
+#[derive(Resource, Debug, Default)]
+pub struct RollingFriction;
+
+/// The rolling-friction torque on a particle of radius `r` spinning at `w` from a summed
+/// load Σ μ_r F_n, N·m.
+#[inline]
+pub fn rolling_torque(load: f64, r: f64, w: DVec3) -> DVec3 {
+    let speed = w.length();
+    if load > 0.0 && speed > 0.0 { -(load * r / speed) * w } else { DVec3::ZERO }
 }
 
 /// Rolling friction, only when some interaction has μ_r > 0.
@@ -231,9 +221,8 @@ impl Plugin for RollingFrictionPlugin {
         (scene.particle_count() > 0 && scene.interactions.any_rolling_friction())
             .then(|| "some interaction has rolling_friction > 0".to_owned())
     }
-    fn build(&self, _scene: &Scene, _world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        let system = apply_rolling_friction.in_set(StepSet::Contact).after(gather_pair_forces);
-        schedule.add_systems(system.after(crate::wall::compute_wall_contacts));
+    fn build(&self, _scene: &Scene, world: &mut World, _schedule: &mut Schedule) -> Result<(), String> {
+        world.init_resource::<RollingFriction>();
         Ok(())
     }
 }

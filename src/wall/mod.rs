@@ -59,16 +59,6 @@ pub struct WallContacts {
 }
 
 impl WallContacts {
-    /// Σ μ_r F_n over particle p's wall contacts (for rolling friction).
-    pub fn rolling_load(&self, p: usize, material: u16, table: &InteractionTable) -> f64 {
-        if self.start.len() <= p + 1 {
-            return 0.0;
-        }
-        (self.start[p] as usize..self.start[p + 1] as usize)
-            .map(|k| table.get(material, self.wall_material[self.keys[k].0 as usize]).rolling_friction * self.normal[k].max(0.0))
-            .sum()
-    }
-
     /// Number of touching particle–wall contacts.
     pub fn touching(&self) -> usize {
         self.normal.iter().filter(|f| **f != 0.0).count()
@@ -177,6 +167,7 @@ pub fn compute_wall_contacts(
     list: Option<Res<NeighborList>>,
     table: Res<InteractionTable>,
     solver: Res<SolverParams>,
+    rolling: Option<Res<crate::contact::RollingFriction>>,
     wall_query: Query<(&WallIndex, &Wall, &WallOffset)>,
     mut particles: ForceQuery,
 ) {
@@ -200,7 +191,7 @@ pub fn compute_wall_contacts(
         .zip(split_by_chunks(&mut c.normal, start))
         .zip(split_by_chunks(&mut c.force, start))
         .collect();
-    let ctx = WallStep { table: &table, walls: &walls, keys, dt: solver.dt, clip: solver.clip };
+    let ctx = WallStep { table: &table, walls: &walls, keys, dt: solver.dt, clip: solver.clip, rolling: rolling.is_some() };
     (
         force.bypass_change_detection().par_chunks_mut(CHUNK),
         torque.bypass_change_detection().par_chunks_mut(CHUNK),
@@ -254,18 +245,21 @@ struct WallStep<'a> {
     keys: &'a [(u16, u32)],
     dt: f64,
     clip: crate::contact::NormalForceClip,
+    rolling: bool,
 }
 
 impl WallStep<'_> {
     /// Force and torque on one particle from its candidates `first..first + shear.len()`.
     fn particle(&self, b: &WallBody, first: usize, slots: Slots, hits: &mut Vec<TriangleHit>) -> (DVec3, DVec3) {
         let Slots { shear, normal, force: forces } = slots;
-        let (mut force, mut torque) = (DVec3::ZERO, DVec3::ZERO);
+        let (mut force, mut torque, mut rolling_load) = (DVec3::ZERO, DVec3::ZERO, 0.0);
         let mut apply = |n: DVec3, delta_n: f64, wall: &Wall, slot: usize, shear: &mut [DVec3], normal: &mut [f64]| {
             let arm = b.r - 0.5 * delta_n;
             let v_rel = wall.velocity - b.v - (arm * b.w).cross(n);
             let point = ContactPoint { n, delta_n, r_star: b.r, m_star: b.m, v_rel };
-            let res = hertz_mindlin(self.table.get(b.material, wall.material), &point, self.clip, &mut shear[slot], self.dt);
+            let coefficients = self.table.get(b.material, wall.material);
+            let res = hertz_mindlin(coefficients, &point, self.clip, &mut shear[slot], self.dt);
+            rolling_load += coefficients.rolling_friction * res.normal.max(0.0);
             force += res.force_on_i;
             torque += arm * n.cross(res.force_on_i);
             normal[slot] = if res.normal == 0.0 { f64::MIN_POSITIVE } else { res.normal };
@@ -304,6 +298,9 @@ impl WallStep<'_> {
                     k += 1;
                 }
             }
+        }
+        if self.rolling {
+            torque += crate::contact::rolling_torque(rolling_load, b.r, b.w);
         }
         (force, torque)
     }
