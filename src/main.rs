@@ -271,6 +271,9 @@ fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
         wall,
         n * clock.step as f64 / wall
     );
+    if let Some(list) = sim.world.get_resource::<flexdem::broad_phase::NeighborList>() {
+        println!("neighbour list rebuilt {} times (every {:.0} steps on average)", list.generation, clock.step as f64 / list.generation.max(1) as f64);
+    }
     ExitCode::SUCCESS
 }
 
