@@ -8,6 +8,7 @@
 
 pub mod energy;
 pub mod kinetic;
+pub mod approach;
 pub mod dead_zone;
 pub mod front;
 pub mod series;
@@ -217,6 +218,9 @@ fn build_diagnostic(spec: &SeriesSpec, scene: &Scene) -> Result<Box<dyn Diagnost
         }
         SeriesSpec::DeadZone { group, min, max, rest_speed } => {
             Box::new(dead_zone::DeadZone { name: group.clone(), group: group_index(scene, group)?, min: *min, max: *max, rest_speed: *rest_speed })
+        }
+        SeriesSpec::Approach { group, min, max } => {
+            Box::new(approach::Approach { name: group.clone(), group: group_index(scene, group)?, min: *min, max: *max })
         }
         SeriesSpec::Front { group, direction } => {
             Box::new(front::Front { name: group.clone(), group: group_index(scene, group)?, direction: direction.normalize() })

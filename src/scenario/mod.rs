@@ -466,6 +466,16 @@ pub enum SeriesSpec {
         /// Direction of travel.
         direction: DVec3,
     },
+    /// The flow arriving at a structure, in a box just upstream of it: mean speed and layer
+    /// depth (the surface height above `min.z`, averaged over the box's plan).
+    Approach {
+        /// Group name.
+        group: String,
+        /// Box corner, m.
+        min: DVec3,
+        /// Box corner, m.
+        max: DVec3,
+    },
     /// Largest bond tension of a cable, the force at each of its anchors and the
     /// displacement of its mid-point (along `direction`, or its length).
     Cable {

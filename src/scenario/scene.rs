@@ -399,7 +399,7 @@ fn check_output_names(outputs: &[super::OutputSpec], groups: &[String], walls: &
                         return Err(src.error_at("direction", "the direction of a Front diagnostic must not be zero"));
                     }
                 }
-                SeriesSpec::DeadZone { group: g, .. } | SeriesSpec::Cable { group: g, .. } | SeriesSpec::Mesh { group: g } => group(g)?,
+                SeriesSpec::DeadZone { group: g, .. } | SeriesSpec::Approach { group: g, .. } | SeriesSpec::Cable { group: g, .. } | SeriesSpec::Mesh { group: g } => group(g)?,
                 SeriesSpec::Force { group: g, on, normal, .. } => {
                     group(g)?;
                     on.iter().try_for_each(structure)?;
