@@ -111,6 +111,53 @@ pub fn empirical_impact_force(i: &ImpactInputs) -> ImpactForce {
     ImpactForce { froude, c_d, f_p, f_d, f_g, total: f_p + f_d + f_g }
 }
 
+/// The inputs of the formula read from a finished run at the time of its peak normal force.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunInputs {
+    /// Time of the peak normal force, s.
+    pub time: f64,
+    /// The run's peak normal force on the structure, N.
+    pub peak_force: f64,
+    /// Mean speed of the arriving flow, m/s (`<group>_approach_speed`).
+    pub velocity: f64,
+    /// Depth of the arriving flow, m (`<group>_approach_depth`).
+    pub depth: f64,
+    /// Loaded area of the structure, m² (`<structure>_loaded_area`).
+    pub area: f64,
+    /// Weight of the dead zone, N (`<group>_dead_zone_mass` × g).
+    pub dead_zone_weight: f64,
+}
+
+impl RunInputs {
+    /// Loaded width: area over depth, m.
+    pub fn width(&self) -> f64 {
+        self.area / self.depth
+    }
+}
+
+/// Reads v, h, the loaded area and the dead-zone weight from a run's series at the sample
+/// of the peak `<structure>_normal_force_N`.
+pub fn run_inputs(csv: &crate::diagnostics::SeriesCsv, structure: &str, group: &str, g: f64) -> Result<RunInputs, String> {
+    let force = csv.column(&format!("{structure}_normal_force_N"))?;
+    let columns = [
+        csv.column(&format!("{group}_approach_speed_m_per_s"))?,
+        csv.column(&format!("{group}_approach_depth_m"))?,
+        csv.column(&format!("{structure}_loaded_area_m2"))?,
+        csv.column(&format!("{group}_dead_zone_mass_kg"))?,
+    ];
+    let row = csv
+        .rows
+        .iter()
+        .filter(|r| r[force].is_finite())
+        .max_by(|a, b| a[force].total_cmp(&b[force]))
+        .ok_or("the run has no samples")?;
+    let [velocity, depth, area, mass] = columns.map(|c| row[c]);
+    if !(velocity > 0.0 && depth > 0.0) {
+        return Err(format!("no flow in the approach window at the peak (t = {} s): speed {velocity}, depth {depth}", row[0]));
+    }
+    Ok(RunInputs { time: row[0], peak_force: row[force], velocity, depth, area, dead_zone_weight: mass * g })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -150,3 +150,23 @@ fn a_pile_at_rest_is_all_dead_zone() {
     let png = std::fs::read(dir.join("plots/pile_F_m.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
 }
+
+/// Three layers of spheres (R = 0.05 m, 0.3 m deep) filling a 1 m × 1 m window, all moving
+/// at 0.5 m/s: the approach window sees a 0.3 m deep layer at 0.5 m/s (exact up to
+/// rounding: every 0.1 m column holds one stack, its top at 0.3 m).
+#[test]
+fn approach_window_measures_layer_depth_and_speed() {
+    let (sim, _) = run(
+        "approach",
+        &format!(
+            "(name: \"approach\", solver: (dt: RayleighFraction(0.2), duration: 0.001), {ROCK},
+              generators: [(name: \"layer\", material: \"rock\", velocity: (0.5, 0, 0),
+                            layout: Lattice(radius: 0.05, origin: (0.05, 0.05, 0.05), spacing: (0.1, 0.1, 0.1), count: (10, 10, 3)))],
+              outputs: [Csv(file: \"a.csv\", interval: 0.001, series: [Approach(group: \"layer\", min: (0, 0, 0), max: (1, 1, 1))])])"
+        ),
+    );
+    let (_, speed) = *series(&sim, "layer_approach_speed_m_per_s").last().unwrap();
+    let (_, depth) = *series(&sim, "layer_approach_depth_m").last().unwrap();
+    assert!((speed - 0.5).abs() < 1e-12, "speed {speed}");
+    assert!((depth - 0.3).abs() < 1e-12, "depth {depth}");
+}

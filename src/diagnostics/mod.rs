@@ -15,7 +15,7 @@ pub mod series;
 pub mod structure_force;
 pub mod tension;
 
-pub use series::{Column, SeriesTable};
+pub use series::{Column, SeriesCsv, SeriesTable};
 
 use crate::bond::{BondState, BondTypes, BrokenBonds};
 use crate::broad_phase::NeighborList;

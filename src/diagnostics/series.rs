@@ -28,6 +28,43 @@ impl Column {
     }
 }
 
+/// A series CSV read back: its header cells and rows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeriesCsv {
+    /// Header cells, e.g. `time_s`.
+    pub headers: Vec<String>,
+    /// Rows of values.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl SeriesCsv {
+    /// Reads a CSV written by a run; errors name the file and line.
+    pub fn read(path: &std::path::Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let mut lines = text.lines();
+        let headers: Vec<String> = lines.next().ok_or_else(|| format!("{} is empty", path.display()))?.split(',').map(str::to_owned).collect();
+        let mut rows = Vec::new();
+        for (k, line) in lines.enumerate() {
+            let row: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
+            match row {
+                Ok(r) if r.len() == headers.len() => rows.push(r),
+                _ => return Err(format!("{}:{}: expected {} numbers", path.display(), k + 2, headers.len())),
+            }
+        }
+        Ok(Self { headers, rows })
+    }
+
+    /// Index of a column, or an error listing the columns there are.
+    pub fn column(&self, header: &str) -> Result<usize, String> {
+        self.headers.iter().position(|h| h == header).ok_or_else(|| format!("no column {header} (columns: {})", self.headers.join(", ")))
+    }
+
+    /// (time, value) of one column.
+    pub fn series(&self, column: usize) -> Vec<(f64, f64)> {
+        self.rows.iter().map(|r| (r[0], r[column])).collect()
+    }
+}
+
 /// Peak of one column over a run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Peak {
