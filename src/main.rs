@@ -37,6 +37,27 @@ enum Command {
     },
     /// The empirical normal impact force of a debris flow (Xiao et al. 2019, eqs 4–10).
     Estimate(EstimateArgs),
+    /// Plot one series of one or more runs on the same axes (PNG), e.g. flexible vs rigid.
+    Plot {
+        /// Column header, e.g. barrier_normal_force_N.
+        #[arg(long)]
+        column: String,
+        /// Output PNG file.
+        #[arg(long)]
+        out: PathBuf,
+        /// Divide the values by this (e.g. 1000 for kN).
+        #[arg(long, default_value_t = 1.0)]
+        scale: f64,
+        /// Y axis label (default: the column header).
+        #[arg(long)]
+        label: Option<String>,
+        /// Figure title.
+        #[arg(long, default_value = "")]
+        title: String,
+        /// Series CSV files, each optionally followed by `=legend`.
+        #[arg(required = true)]
+        runs: Vec<String>,
+    },
     /// Parallel-bond parameters from a cable's properties, verified by the tension test.
     Calibrate {
         /// Cable diameter, m.
@@ -125,6 +146,7 @@ fn main() -> ExitCode {
     let path = match &cli.command {
         Command::Run { scenario, .. } | Command::Check { scenario } => scenario.clone(),
         Command::Estimate(args) => return estimate(args),
+        Command::Plot { column, out, scale, label, title, runs } => return plot(column, out, *scale, label.as_deref(), title, runs),
         Command::Calibrate { diameter, youngs_modulus, break_force, poisson, sphere_radius, shear_ratio, write } => {
             let targets = flexdem::calibrate::CableTargets {
                 diameter: *diameter,
@@ -146,7 +168,7 @@ fn main() -> ExitCode {
     };
     match cli.command {
         Command::Check { .. } => check(&scene),
-        Command::Calibrate { .. } | Command::Estimate { .. } => unreachable!("handled above"),
+        Command::Calibrate { .. } | Command::Estimate { .. } | Command::Plot { .. } => unreachable!("handled above"),
         Command::Run { out, threads, steps, .. } => {
             if let Some(out) = out {
                 scene.out_dir = out;
@@ -222,11 +244,18 @@ fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
             .expect("valid template"),
     );
     let every = (total / 500).max(1);
+    // Without a terminal (a log file, CI) the bar is hidden: print a line every 5 % instead.
+    let log_every = if bar.is_hidden() { (total / 20).max(1) } else { u64::MAX };
     let start = Instant::now();
     let result = sim.run_steps(total, |clock| {
         if clock.step % every == 0 {
             bar.set_position(clock.step);
             bar.set_message(format!("{:.4} s", clock.time));
+        }
+        if clock.step % log_every == 0 {
+            let elapsed = start.elapsed().as_secs_f64();
+            let eta = elapsed * (total - clock.step) as f64 / clock.step as f64;
+            eprintln!("{:>3.0} %  t = {:.4} s  {:.0} s elapsed, about {:.0} s to go", 100.0 * clock.step as f64 / total as f64, clock.time, elapsed, eta);
         }
     });
     bar.finish_and_clear();
@@ -260,6 +289,39 @@ fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
         println!("neighbour list rebuilt {} times (every {:.0} steps on average)", list.generation, clock.step as f64 / list.generation.max(1) as f64);
     }
     ExitCode::SUCCESS
+}
+
+fn plot(column: &str, out: &std::path::Path, scale: f64, label: Option<&str>, title: &str, runs: &[String]) -> ExitCode {
+    let mut curves = Vec::new();
+    for run in runs {
+        let (file, legend) = run.split_once('=').unwrap_or((run, ""));
+        let csv = match flexdem::diagnostics::SeriesCsv::read(std::path::Path::new(file)) {
+            Ok(csv) => csv,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        let points: Vec<(f64, f64)> = match csv.column(column) {
+            Ok(c) => csv.series(c).into_iter().filter(|p| p.1.is_finite()).map(|(t, v)| (t, v / scale)).collect(),
+            Err(e) => {
+                eprintln!("error: {file}: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        curves.push((legend.to_owned(), points));
+    }
+    let curves: Vec<flexdem::plot::Curve> = curves.iter().map(|(l, p)| flexdem::plot::Curve { label: l, points: p.clone() }).collect();
+    match flexdem::plot::line_plot(out, title, "time (s)", label.unwrap_or(column), &curves) {
+        Ok(()) => {
+            println!("wrote {}", out.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
 }
 
 fn estimate(args: &EstimateArgs) -> ExitCode {

@@ -170,3 +170,22 @@ fn approach_window_measures_layer_depth_and_speed() {
     assert!((speed - 0.5).abs() < 1e-12, "speed {speed}");
     assert!((depth - 0.3).abs() < 1e-12, "depth {depth}");
 }
+
+/// `flexdem plot` draws one column of several runs on the same axes; a missing column is a
+/// clear error (exit 2), not a panic.
+#[test]
+fn plot_command_compares_runs() {
+    let dir = std::env::temp_dir().join("flexdem-plot-command");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (a, b, png) = (dir.join("a.csv"), dir.join("b.csv"), dir.join("f.png"));
+    std::fs::write(&a, "time_s,force_N\n0.0,1.0\n1.0,3.0\n2.0,NaN\n").unwrap();
+    std::fs::write(&b, "time_s,force_N\n0.0,2.0\n1.0,1.0\n").unwrap();
+    let _ = std::fs::remove_file(&png);
+    let arg = |p: &std::path::Path, l: &str| format!("{}={l}", p.display());
+    let (code, err) = common::flexdem(&["plot", "--column", "force_N", "--out", png.to_str().unwrap(), "--scale", "1000", &arg(&a, "net"), &arg(&b, "wall")]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+    let (code, err) = common::flexdem(&["plot", "--column", "speed", "--out", png.to_str().unwrap(), a.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no column speed"), "{err}");
+}

@@ -203,7 +203,9 @@ impl SeriesTable {
             for (c, col) in self.columns.iter().enumerate().skip(1) {
                 let path = dir.join(format!("{}.png", col.name));
                 let y = if col.unit.is_empty() { col.name.clone() } else { format!("{} ({})", col.name, col.unit) };
-                let curve = crate::plot::Curve { label: "", points: self.series(c) };
+                // NaN marks "not yet defined" (W_k before impact): left out of the curve.
+                let points = self.series(c).into_iter().filter(|p| p.1.is_finite()).collect();
+                let curve = crate::plot::Curve { label: "", points };
                 crate::plot::line_plot(&path, &format!("{scenario}: {}", col.name), "time (s)", &y, &[curve])?;
                 written.push(path);
             }
