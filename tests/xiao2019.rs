@@ -31,6 +31,7 @@ fn quick_variant(file: &str) -> Scene {
                               min: (0.2, -4.5, 0.0), max: (1.6, 4.5, 2.0), seed: 1),"),
     );
     let text = replace(text, "        Plots(dir: \"plots\"),\n", "");
+    let text = replace(text, "series: [\n", "series: [\n            Energy,\n");
     let text = text.lines().filter(|l| !l.trim_start().starts_with("Rrd(")).collect::<Vec<_>>().join("\n");
     let mut scene = Scene::from_str(file, &text, path.parent().unwrap()).unwrap_or_else(|e| panic!("{e}"));
     scene.out_dir = std::env::temp_dir().join(format!("flexdem-quick-{file}"));
@@ -68,6 +69,12 @@ fn common_checks(sim: &Simulation) -> (f64, f64) {
     assert!(peak(&force) > 0.0, "the structure is pushed downstream");
     // Gravity and the floor's friction act too, but cannot double the push.
     assert!(ratio > 0.05 && ratio < 1.5, "normal impulse / initial momentum = {ratio}");
+    let closure = series(sim, "energy_closure_relative").iter().map(|p| p.1.abs()).fold(0.0, f64::max);
+    println!("largest relative closure error of the energy ledger: {closure:.3e}");
+    // Oblique frictional impacts do not close exactly yet (tests/energy_ledger.rs): measured
+    // 2.3 % (flexible) and 5.7 % (rigid) of the energy in play. The bound catches a broken
+    // ledger or an unstable run, not that gap.
+    assert!(closure < 0.1, "the energy ledger does not close: {closure:.3e}");
     let w_k = series(sim, "debris_W_k");
     let last = w_k.last().unwrap().1;
     assert!(last < 0.5, "the structure takes most of the kinetic energy: W_k = {last}");

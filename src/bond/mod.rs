@@ -74,6 +74,8 @@ pub struct BrokenBond {
     pub tau_max: f64,
     /// The criterion that failed.
     pub criterion: BreakCriterion,
+    /// Elastic energy the bond held when it broke, J (lost with it).
+    pub energy: f64,
 }
 
 /// Every broken bond, in order of failure.
@@ -186,7 +188,8 @@ pub fn break_bonds(
     let x = single_table(positions.contiguous_iter().expect("dense particle table")).unwrap_or(&[]);
     for b in failing {
         let (bd, loads) = (&bond[b], &state[b].loads);
-        let (criterion, sigma_max, tau_max) = breaks(&types.params[bd.kind as usize], &bd.section, loads).expect("failing");
+        let params = &types.params[bd.kind as usize];
+        let (criterion, sigma_max, tau_max) = breaks(params, &bd.section, loads).expect("failing");
         log.0.push(BrokenBond {
             time: clock.time + solver.dt,
             particles: (bd.i, bd.j),
@@ -195,6 +198,7 @@ pub fn break_bonds(
             sigma_max,
             tau_max,
             criterion,
+            energy: elastic_energy(params, &bd.section, loads),
         });
         commands.entity(entity[b]).despawn();
         topology.stale = true;

@@ -92,6 +92,36 @@ pub fn hertz_mindlin(
     ContactForce { force_on_i: f_t - f_n * n, normal: f_n }
 }
 
+/// Power a contact dissipates, W: (dashpots, friction). `p` is the contact as
+/// [`hertz_mindlin`] saw it (its `v_rel` from the half-step velocities the force used) and
+/// `force_on_i` what it returned; `v_rel_now` is the relative velocity at the end of the
+/// step, the rate at which velocity Verlet lets that force do work. The dashpots dissipate
+/// c_n v_n v_n' and, while the contact sticks, c_t v_t · v_t'; while it slides (the
+/// tangential force at its Coulomb cap) friction dissipates F_t · v_t' instead.
+pub fn contact_dissipation(c: &PairCoefficients, p: &ContactPoint, v_rel_now: DVec3, force_on_i: DVec3, normal: f64) -> (f64, f64) {
+    let n = p.n;
+    let sqrt_rd = (p.r_star * p.delta_n).sqrt();
+    let (s_n, s_t) = (2.0 * c.e_star * sqrt_rd, 8.0 * c.g_star * sqrt_rd);
+    let (v_n, v_n_now) = (p.v_rel.dot(n), v_rel_now.dot(n));
+    let (v_t, v_t_now) = (p.v_rel - v_n * n, v_rel_now - v_n_now * n);
+    let damping_n = c.damping_factor * (s_n * p.m_star).sqrt() * v_n * v_n_now;
+    let f_t = force_on_i - force_on_i.dot(n) * n;
+    let cap = c.friction * normal.max(0.0);
+    // At the cap (also a zero cap, when the unclipped dashpot pulls at the end of a
+    // contact) the tangential dashpot is not acting: the capped force is all friction.
+    if f_t.length() >= cap * (1.0 - 1e-9) {
+        (damping_n, f_t.dot(v_t_now).max(0.0))
+    } else {
+        (damping_n + c.damping_factor * (s_t * p.m_star).sqrt() * v_t.dot(v_t_now), 0.0)
+    }
+}
+
+/// Elastic energy stored in a contact's tangential spring, ½ S_t |δ_t|², J.
+#[inline]
+pub fn tangential_energy(g_star: f64, r_star: f64, delta_n: f64, shear: DVec3) -> f64 {
+    0.5 * 8.0 * g_star * (r_star * delta_n).sqrt() * shear.length_squared()
+}
+
 /// Elastic energy stored in the normal spring of a Hertz contact: 8/15 E* √R* δ^{5/2}, J.
 #[inline]
 pub fn hertz_normal_energy(e_star: f64, r_star: f64, delta_n: f64) -> f64 {

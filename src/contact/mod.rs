@@ -8,7 +8,7 @@
 
 pub mod hertz_mindlin;
 
-pub use hertz_mindlin::{hertz_mindlin, ContactForce, ContactPoint, NormalForceClip};
+pub use hertz_mindlin::{contact_dissipation, hertz_mindlin, ContactForce, ContactPoint, NormalForceClip};
 
 use crate::broad_phase::{NeighborList, NEW_PAIR};
 use crate::components::*;
@@ -67,6 +67,32 @@ impl PairContacts {
 }
 
 
+/// One sphere of a pair, as the contact geometry needs it.
+pub struct PairBody {
+    /// Centre, m.
+    pub x: DVec3,
+    /// Velocity, m/s.
+    pub v: DVec3,
+    /// Angular velocity, rad/s.
+    pub w: DVec3,
+    /// Radius, m.
+    pub r: f64,
+    /// Inverse mass (0 for a fixed or driven particle), 1/kg.
+    pub inv_m: f64,
+}
+
+/// The contact point of two touching spheres `dist` apart, seen from i, and the lever arms
+/// R − δ/2 of i and j.
+#[inline]
+pub fn pair_point(i: &PairBody, j: &PairBody, dist: f64) -> (ContactPoint, f64, f64) {
+    let n = (j.x - i.x) / dist;
+    let delta_n = i.r + j.r - dist;
+    let (arm_i, arm_j) = (i.r - 0.5 * delta_n, j.r - 0.5 * delta_n);
+    let v_rel = j.v - i.v - (arm_j * j.w + arm_i * i.w).cross(n);
+    let point = ContactPoint { n, delta_n, r_star: i.r * j.r / (i.r + j.r), m_star: 1.0 / (i.inv_m + j.inv_m), v_rel };
+    (point, arm_i, arm_j)
+}
+
 /// Evaluates Hertz-Mindlin on every pair of the neighbour list; adds the first particle's
 /// share of force and torque and stores the second's.
 pub fn compute_pair_contacts(
@@ -119,12 +145,10 @@ pub fn compute_pair_contacts(
                         continue;
                     }
                     let inv_mj = motion[j].inverse_mass(m[j].0);
-                    let dist = dist2.sqrt();
-                    let n = d / dist;
-                    let delta_n = ri + rj - dist;
-                    let (arm_i, arm_j) = (ri - 0.5 * delta_n, rj - 0.5 * delta_n);
-                    let v_rel = v[j].0 - vi - (arm_j * w[j].0 + arm_i * wi).cross(n);
-                    let point = ContactPoint { n, delta_n, r_star: ri * rj / (ri + rj), m_star: 1.0 / (inv_mi + inv_mj), v_rel };
+                    let body_i = PairBody { x: xi, v: vi, w: wi, r: ri, inv_m: inv_mi };
+                    let body_j = PairBody { x: x[j].0, v: v[j].0, w: w[j].0, r: rj, inv_m: inv_mj };
+                    let (point, arm_i, arm_j) = pair_point(&body_i, &body_j, dist2.sqrt());
+                    let n = point.n;
                     let coefficients = table.get(mat[i].0, mat[j].0);
                     let res = hertz_mindlin(coefficients, &point, clip, &mut shears[slot], dt);
                     let n_cross_f = n.cross(res.force_on_i);

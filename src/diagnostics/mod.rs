@@ -11,6 +11,7 @@ pub mod kinetic;
 pub mod approach;
 pub mod dead_zone;
 pub mod front;
+pub mod ledger;
 pub mod series;
 pub mod structure_force;
 pub mod tension;
@@ -222,6 +223,7 @@ fn build_diagnostic(spec: &SeriesSpec, scene: &Scene) -> Result<Box<dyn Diagnost
         SeriesSpec::Approach { group, min, max } => {
             Box::new(approach::Approach { name: group.clone(), group: group_index(scene, group)?, min: *min, max: *max })
         }
+        SeriesSpec::Energy => Box::new(ledger::EnergyLedger::default()),
         SeriesSpec::Front { group, direction } => {
             Box::new(front::Front { name: group.clone(), group: group_index(scene, group)?, direction: direction.normalize() })
         }
@@ -318,6 +320,10 @@ impl Plugin for DiagnosticsPlugin {
             schedule.add_systems(system.run_if(sample_due).in_set(SeriesSlot(slot)));
         }
         schedule.configure_sets(SeriesSlot(count).in_set(StepSet::Diagnostics).after(SeriesSlot(count - 1)));
+        if specs.iter().any(|s| matches!(s, SeriesSpec::Energy)) {
+            world.init_resource::<ledger::LedgerTotals>();
+            schedule.add_systems(ledger::accumulate_energy_ledger.in_set(StepSet::Diagnostics).before(SeriesSlot(0)));
+        }
         schedule.add_systems(commit_row.run_if(sample_due).in_set(SeriesSlot(count)));
         world.insert_resource(table);
         Ok(())

@@ -485,6 +485,10 @@ pub enum SeriesSpec {
         #[serde(default)]
         direction: Option<DVec3>,
     },
+    /// The energy ledger of the whole scene: kinetic, potential, elastic (contacts, bonds),
+    /// losses (dashpots, friction, rolling friction, global damping, broken bonds), input
+    /// work, and the closure error (absolute and relative to the energy in play).
+    Energy,
     /// Largest bond tension inside a mesh and where it is.
     Mesh {
         /// Group name.

@@ -393,6 +393,7 @@ fn check_output_names(outputs: &[super::OutputSpec], groups: &[String], walls: &
                     group(g)?;
                     impact.iter().try_for_each(structure)?;
                 }
+                SeriesSpec::Energy => {}
                 SeriesSpec::Front { group: g, direction } => {
                     group(g)?;
                     if *direction == DVec3::ZERO {

@@ -48,6 +48,9 @@ pub struct WallContacts {
     pub normal: Vec<f64>,
     /// Force on the particle per candidate, N (valid where `normal != 0`; for diagnostics).
     pub force: Vec<DVec3>,
+    /// Contact normal (particle → wall) and overlap per candidate (valid where `normal != 0`;
+    /// for the energy ledger).
+    pub geometry: Vec<(DVec3, f64)>,
     /// Material of each wall.
     pub wall_material: Vec<u16>,
     reference: Vec<DVec3>,
@@ -108,6 +111,7 @@ impl WallContacts {
         self.shear = carried.iter().map(|&k| if k == NEW_PAIR { DVec3::ZERO } else { self.shear[k as usize] }).collect();
         self.normal = vec![0.0; keys.len()];
         self.force = vec![DVec3::ZERO; keys.len()];
+        self.geometry = vec![(DVec3::ZERO, 0.0); keys.len()];
         self.keys = keys;
         self.start = start;
         self.reference = positions.iter().map(|p| p.0).collect();
@@ -186,10 +190,12 @@ pub fn compute_wall_contacts(
     let c = &mut *contacts;
     let (start, keys) = (&c.start, &c.keys);
     // Split the candidate buffers at the fixed particle chunks, so each task owns its piece.
-    let pieces: Vec<((&mut [DVec3], &mut [f64]), &mut [DVec3])> = split_by_chunks(&mut c.shear, start)
+    type Piece<'a> = (((&'a mut [DVec3], &'a mut [f64]), &'a mut [DVec3]), &'a mut [(DVec3, f64)]);
+    let pieces: Vec<Piece> = split_by_chunks(&mut c.shear, start)
         .into_iter()
         .zip(split_by_chunks(&mut c.normal, start))
         .zip(split_by_chunks(&mut c.force, start))
+        .zip(split_by_chunks(&mut c.geometry, start))
         .collect();
     let ctx = WallStep { table: &table, walls: &walls, keys, dt: solver.dt, clip: solver.clip, rolling: rolling.is_some() };
     (
@@ -199,7 +205,7 @@ pub fn compute_wall_contacts(
     )
         .into_par_iter()
         .enumerate()
-        .for_each_init(Vec::<TriangleHit>::new, |hits, (ch, (fs, ts, ((shear, normal), forces)))| {
+        .for_each_init(Vec::<TriangleHit>::new, |hits, (ch, (fs, ts, (((shear, normal), forces), geometry)))| {
             let base = start[ch * CHUNK] as usize;
             for (q, (f, t)) in fs.iter_mut().zip(ts.iter_mut()).enumerate() {
                 let p = ch * CHUNK + q;
@@ -207,7 +213,12 @@ pub fn compute_wall_contacts(
                 normal[lo..hi].fill(0.0);
                 if motion[p] == Motion::Free && hi > lo {
                     let body = WallBody { x: x[p].0, v: v[p].0, w: w[p].0, r: r[p].0, m: m[p].0, material: mat[p].0 };
-                    let slots = Slots { shear: &mut shear[lo..hi], normal: &mut normal[lo..hi], force: &mut forces[lo..hi] };
+                    let slots = Slots {
+                        shear: &mut shear[lo..hi],
+                        normal: &mut normal[lo..hi],
+                        force: &mut forces[lo..hi],
+                        geometry: &mut geometry[lo..hi],
+                    };
                     let (df, dtq) = ctx.particle(&body, start[p] as usize, slots, hits);
                     f.0 += df;
                     t.0 += dtq;
@@ -236,6 +247,7 @@ struct Slots<'a> {
     shear: &'a mut [DVec3],
     normal: &'a mut [f64],
     force: &'a mut [DVec3],
+    geometry: &'a mut [(DVec3, f64)],
 }
 
 /// What every particle's wall evaluation shares within one step.
@@ -251,7 +263,7 @@ struct WallStep<'a> {
 impl WallStep<'_> {
     /// Force and torque on one particle from its candidates `first..first + shear.len()`.
     fn particle(&self, b: &WallBody, first: usize, slots: Slots, hits: &mut Vec<TriangleHit>) -> (DVec3, DVec3) {
-        let Slots { shear, normal, force: forces } = slots;
+        let Slots { shear, normal, force: forces, geometry } = slots;
         let (mut force, mut torque, mut rolling_load) = (DVec3::ZERO, DVec3::ZERO, 0.0);
         let mut apply = |n: DVec3, delta_n: f64, wall: &Wall, slot: usize, shear: &mut [DVec3], normal: &mut [f64]| {
             let arm = b.r - 0.5 * delta_n;
@@ -264,6 +276,7 @@ impl WallStep<'_> {
             torque += arm * n.cross(res.force_on_i);
             normal[slot] = if res.normal == 0.0 { f64::MIN_POSITIVE } else { res.normal };
             forces[slot] = res.force_on_i;
+            geometry[slot] = (n, delta_n);
         };
         let mut k = 0;
         while k < shear.len() {

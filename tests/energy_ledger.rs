@@ -1,0 +1,83 @@
+//! The energy ledger closes: kinetic + potential + elastic + losses − input stays at its
+//! first value within 1 % of the energy in play, on a scene that bounces, collides, slides
+//! and rolls (every loss mechanism active), and on a swinging bonded net. Oblique
+//! frictional impacts do not close yet (an ignored test says why).
+
+mod common;
+use flexdem::diagnostics::SeriesTable;
+
+fn run(ron: &str) -> flexdem::Simulation {
+    let mut scene = common::scene(ron);
+    scene.out_dir = std::env::temp_dir().join("flexdem-ledger");
+    let mut sim = flexdem::Simulation::new(&scene).unwrap();
+    let steps = sim.total_steps;
+    sim.run_steps(steps, |_| {}).unwrap();
+    sim
+}
+
+/// (largest |relative closure error|, final value of each named column).
+fn closure(sim: &flexdem::Simulation, names: &[&str]) -> (f64, Vec<f64>) {
+    let table = sim.world.resource::<SeriesTable>();
+    let rel = table.column("energy_closure_relative").unwrap();
+    let worst = table.rows.iter().map(|r| r[rel].abs()).fold(0.0, f64::max);
+    let last = table.rows.last().unwrap();
+    (worst, names.iter().map(|n| last[table.column(n).unwrap_or_else(|| panic!("{n}"))]).collect())
+}
+
+/// Bouncing (vertical drops, e = 0.5), a head-on collision, sliding and rolling on a rough
+/// floor (μ = 0.3, μ_r = 0.05): dashpots, friction and rolling friction all act.
+#[test]
+fn ledger_closes_on_bouncing_colliding_sliding_spheres() {
+    let sim = run(&scene(
+        "(position: (0, 0, 0.3), radius: 0.05),
+         (position: (0.5, 0, 0.2), radius: 0.04),
+         (position: (0, 0.4, 0.05), radius: 0.05, velocity: (2, 0, 0)),
+         (position: (0, 0.8, 0.05), radius: 0.05, velocity: (1, 0, 0), angular_velocity: (0, 0, 30)),
+         (position: (0.4, -0.4, 0.06), radius: 0.05, velocity: (2, 0, 0)),
+         (position: (0.8, -0.4, 0.06), radius: 0.05, velocity: (-2, 0, 0))",
+    ));
+    let (worst, last) = closure(&sim, &["energy_damping_J", "energy_friction_J", "energy_rolling_J", "energy_kinetic_J"]);
+    println!("worst closure {worst:.2e}; losses damping {:.4} J friction {:.4} J rolling {:.4} J, kinetic left {:.4} J", last[0], last[1], last[2], last[3]);
+    assert!(last[0] > 0.0 && last[1] > 0.0 && last[2] > 0.0, "every loss mechanism is exercised");
+    assert!(worst < 0.01, "the ledger does not close: {worst:.3e}");
+}
+
+/// A sphere thrown obliquely at the floor (2 m/s along, 2.2 m/s into it) bounces with
+/// friction acting during the impacts, the normal force and with it the tangential
+/// stiffness S_t = 8 G* √(R* δ) changing under a stored tangential spring.
+#[test]
+#[ignore = "known gap: friction during oblique impacts does not close (error ≈ +20 % of the friction loss, 3 % of the energy in play); the total-form Mindlin spring (F_t = S_t(δ) δ_t, as EDEM) gains and loses energy without work when S_t changes, and the ledger has no term for it yet"]
+fn ledger_closes_on_oblique_frictional_bounces() {
+    let sim = run(&scene("(position: (0, 0, 0.3), radius: 0.05, velocity: (2, 0, 0))"));
+    let (worst, _) = closure(&sim, &[]);
+    assert!(worst < 0.01, "the ledger does not close: {worst:.3e}");
+}
+
+/// A scene of rock spheres on a rough floor, with the ledger sampled every 5 ms.
+fn scene(spheres: &str) -> String {
+    format!(
+        "(name: \"ledger\", solver: (dt: RayleighFraction(0.05), duration: 1.0, gravity: (0, 0, -9.81)),
+          materials: [(name: \"rock\", density: 2500, shear_modulus: 1e8, poisson: 0.25)],
+          interactions: [(between: (\"rock\", \"rock\"), friction: 0.3, rolling_friction: 0.05, restitution: 0.5)],
+          generators: [(name: \"balls\", material: \"rock\", layout: List([{spheres}]))],
+          walls: [(name: \"floor\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))],
+          outputs: [Csv(file: \"l.csv\", interval: 0.005, series: [Energy])])"
+    )
+}
+
+#[test]
+fn ledger_closes_on_a_swinging_bonded_net() {
+    let sim = run(
+        "(name: \"net\", solver: (dt: Fixed(1e-6), duration: 0.05, gravity: (0, 0, -9.81)),
+          materials: [(name: \"mesh\", density: 5000, shear_modulus: 3e10, poisson: 0.15)],
+          interactions: [(between: (\"mesh\", \"mesh\"), friction: 0.5, rolling_friction: 0.1, restitution: 0.1)],
+          bond_types: [(name: \"mesh\", s_n: 5e9, s_t: 4e9)],
+          generators: [(name: \"net\", material: \"mesh\", layout: Net(origin: (0, 0, 0), u: (1, 0, 0), v: (0, 1, 0),
+                        extent: (0.3, 0.3), opening: 0.06, radius: 0.01, bond: \"mesh\", rim: Fixed))],
+          outputs: [Csv(file: \"n.csv\", interval: 0.0005, series: [Energy])])",
+    );
+    let (worst, last) = closure(&sim, &["energy_bond_elastic_J", "energy_kinetic_J", "energy_potential_J"]);
+    println!("worst closure {worst:.2e}; bond elastic {:.4e} J, kinetic {:.4e} J, potential {:.4e} J", last[0], last[1], last[2]);
+    assert!(last[0] > 0.0, "the net stretches");
+    assert!(worst < 0.01, "the ledger does not close: {worst:.3e}");
+}
