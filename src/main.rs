@@ -40,7 +40,7 @@ enum Command {
     /// Plot one series of one or more runs on the same axes (PNG), e.g. flexible vs rigid.
     Plot {
         /// Column header, e.g. barrier_normal_force_N.
-        #[arg(long)]
+        #[arg(long, default_value = "")]
         column: String,
         /// Output PNG file.
         #[arg(long)]
@@ -54,7 +54,8 @@ enum Command {
         /// Figure title.
         #[arg(long, default_value = "")]
         title: String,
-        /// Series CSV files, each optionally followed by `=legend`.
+        /// Series CSV files, each as `FILE[@COLUMN][=LEGEND]` (`@COLUMN` overrides --column,
+        /// to draw several columns of one run).
         #[arg(required = true)]
         runs: Vec<String>,
     },
@@ -294,7 +295,8 @@ fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
 fn plot(column: &str, out: &std::path::Path, scale: f64, label: Option<&str>, title: &str, runs: &[String]) -> ExitCode {
     let mut curves = Vec::new();
     for run in runs {
-        let (file, legend) = run.split_once('=').unwrap_or((run, ""));
+        let (source, legend) = run.split_once('=').unwrap_or((run, ""));
+        let (file, column) = source.split_once('@').unwrap_or((source, column));
         let csv = match flexdem::diagnostics::SeriesCsv::read(std::path::Path::new(file)) {
             Ok(csv) => csv,
             Err(e) => {
