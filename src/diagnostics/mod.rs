@@ -88,6 +88,10 @@ pub trait Diagnostic: Send + Sync + 'static {
     fn columns(&self) -> Vec<Column>;
     /// One value per column, measured now.
     fn sample(&mut self, world: &mut World) -> Vec<f64>;
+    /// Name of its system (`flexdem check` lists it): by default its first column's.
+    fn name(&self) -> String {
+        self.columns().first().map_or_else(|| "series".to_owned(), |c| c.name.clone())
+    }
 }
 
 /// The scene-wide series: kinetic energies, contact counts, bonds, an optional span.
@@ -97,6 +101,9 @@ struct Global {
 }
 
 impl Diagnostic for Global {
+    fn name(&self) -> String {
+        "global".to_owned()
+    }
     fn columns(&self) -> Vec<Column> {
         let mut c = vec![
             Column::new("kinetic_translational", "J"),
@@ -239,11 +246,6 @@ fn build_diagnostic(spec: &SeriesSpec, scene: &Scene) -> Result<Box<dyn Diagnost
     })
 }
 
-/// A diagnostic system's name: its first column (`flexdem check` lists it).
-fn columns_name(table: &SeriesTable, first: usize) -> String {
-    table.columns.get(first).map_or_else(|| "series".to_owned(), |c| c.name.clone())
-}
-
 /// Ordering slots of the Diagnostics stage: one per diagnostic, then the commit.
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct SeriesSlot(usize);
@@ -307,7 +309,7 @@ impl Plugin for DiagnosticsPlugin {
                 return Err(format!("two diagnostics write the series \"{}\": each group or name may appear once per kind", twice.header()));
             }
             let first = table.add_columns(columns);
-            let name = format!("diagnostics::{}", columns_name(&table, first));
+            let name = format!("diagnostics::{}", d.name());
             let system = IntoSystem::into_system(move |world: &mut World| {
                 let values = d.sample(world);
                 world.resource_mut::<SeriesTable>().current[first..first + values.len()].copy_from_slice(&values);
