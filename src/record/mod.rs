@@ -12,6 +12,7 @@
 //! - `series/*`: kinetic energies, contact counts and the largest bond tension, as scalars.
 
 mod colors;
+mod layout;
 
 use crate::bond::{Bond, BondState, BrokenBonds};
 use crate::components::*;
@@ -182,6 +183,14 @@ impl Plugin for RecordPlugin {
             .map_err(|e| format!("cannot open the recording {}: {e}", path.display()))?;
         rec.set_log_time_enabled(false);
         rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP()).map_err(|e| e.to_string())?;
+        // The series are known once the diagnostics plugin (built before this one) has run.
+        let columns = match world.get_resource::<SeriesTable>() {
+            Some(t) => t.columns[1..].to_vec(),
+            None => [("kinetic_translational", "J"), ("kinetic_rotational", "J"), ("contacts", ""), ("wall_contacts", ""), ("max_bond_tension", "N"), ("broken_bonds", "")]
+                .map(|(n, u)| crate::diagnostics::Column::new(n, u))
+                .to_vec(),
+        };
+        layout::send_layout(&rec, &columns).map_err(|e| format!("cannot write the viewer layout: {e}"))?;
         // Planes are drawn as squares as large as the scene.
         let all = scene.spawns.iter().flat_map(|b| &b.particles).map(|p| p.position.0);
         let (lo, hi) = all.fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), x| (lo.min(x), hi.max(x)));
