@@ -39,10 +39,11 @@ impl EarthPressure {
             EarthPressure::Coefficient(k) => k,
             EarthPressure::Active(r) | EarthPressure::Passive(r) => {
                 let (phi, alpha, delta, beta) = (rad(r.phi), rad(r.alpha), rad(r.delta), rad(r.beta));
-                let root = ((phi + delta).sin() * (phi - beta).sin() / ((alpha + delta).cos() * (alpha - beta).cos())).sqrt();
                 if matches!(self, EarthPressure::Active(_)) {
+                    let root = ((phi + delta).sin() * (phi - beta).sin() / ((alpha + delta).cos() * (alpha - beta).cos())).sqrt();
                     (phi - alpha).cos().powi(2) / (alpha.cos().powi(2) * (alpha + delta).cos() * (1.0 + root).powi(2))
                 } else {
+                    let root = ((phi + delta).sin() * (phi + beta).sin() / ((alpha - delta).cos() * (alpha - beta).cos())).sqrt();
                     (phi + alpha).cos().powi(2) / (alpha.cos().powi(2) * (alpha - delta).cos() * (1.0 - root).powi(2))
                 }
             }
@@ -187,5 +188,9 @@ mod tests {
         let r = RankineAngles { phi: 30.0, alpha: 0.0, delta: 0.0, beta: 0.0 };
         assert!((EarthPressure::Active(r).value() - 1.0 / 3.0).abs() < 1e-12);
         assert!((EarthPressure::Passive(r).value() - 3.0).abs() < 1e-12);
+        // With wall friction δ = 15°, φ = 30° (Coulomb's tables: K_a 0.301, K_p 4.98).
+        let r = RankineAngles { phi: 30.0, alpha: 0.0, delta: 15.0, beta: 0.0 };
+        assert!((EarthPressure::Active(r).value() - 0.3014).abs() < 5e-4, "{}", EarthPressure::Active(r).value());
+        assert!((EarthPressure::Passive(r).value() - 4.977).abs() < 5e-3, "{}", EarthPressure::Passive(r).value());
     }
 }

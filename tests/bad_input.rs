@@ -89,3 +89,13 @@ fn check_leaves_an_earlier_runs_output_alone() {
     assert_eq!(code, 0);
     assert_eq!(rows(), before, "check must not truncate the series");
 }
+
+#[test]
+fn diagnostic_of_an_unknown_group() {
+    rejects("unknown_series_group.ron", "5:72", "a diagnostic names the group \"debri\", but no generator has that name");
+}
+
+#[test]
+fn two_generators_with_one_name() {
+    rejects("duplicate_group.ron", "4:22", "the generator name \"debris\" is used twice (first here)");
+}

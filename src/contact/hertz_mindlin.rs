@@ -97,14 +97,19 @@ pub fn hertz_mindlin(
 /// `force_on_i` what it returned; `v_rel_now` is the relative velocity at the end of the
 /// step, the rate at which velocity Verlet lets that force do work. The dashpots dissipate
 /// c_n v_n v_n' and, while the contact sticks, c_t v_t · v_t'; while it slides (the
-/// tangential force at its Coulomb cap) friction dissipates F_t · v_t' instead.
+/// tangential force at its Coulomb cap) friction dissipates F_t · v_t' instead. While it
+/// slides, changes of the capped spring's ½ S_t |δ_t|² are in both F_t · v_t' and the stored
+/// energy: that and S_t changing with δ are why frictional impacts do not close the ledger
+/// exactly (tests/energy_ledger.rs).
 pub fn contact_dissipation(c: &PairCoefficients, p: &ContactPoint, v_rel_now: DVec3, force_on_i: DVec3, normal: f64) -> (f64, f64) {
     let n = p.n;
     let sqrt_rd = (p.r_star * p.delta_n).sqrt();
     let (s_n, s_t) = (2.0 * c.e_star * sqrt_rd, 8.0 * c.g_star * sqrt_rd);
     let (v_n, v_n_now) = (p.v_rel.dot(n), v_rel_now.dot(n));
     let (v_t, v_t_now) = (p.v_rel - v_n * n, v_rel_now - v_n_now * n);
-    let damping_n = c.damping_factor * (s_n * p.m_star).sqrt() * v_n * v_n_now;
+    // The normal dashpot force is what the total normal force lacks of the spring (this is
+    // c_n v_n unclipped, and less when the clip acted).
+    let damping_n = ((2.0 / 3.0) * s_n * p.delta_n - normal) * v_n_now;
     let f_t = force_on_i - force_on_i.dot(n) * n;
     let cap = c.friction * normal.max(0.0);
     // At the cap (also a zero cap, when the unclipped dashpot pulls at the end of a

@@ -48,6 +48,7 @@ struct Bodies {
     material: Vec<u16>,
     motion: Vec<Motion>,
     force: Vec<DVec3>,
+    torque: Vec<DVec3>,
 }
 
 fn bodies(world: &mut World) -> Bodies {
@@ -69,10 +70,11 @@ fn bodies(world: &mut World) -> Bodies {
         material: vec![0; n],
         motion: vec![Motion::Free; n],
         force: vec![DVec3::ZERO; n],
+        torque: vec![DVec3::ZERO; n],
     };
     for (id, x, v, w, r, m, inertia, mat, motion, f, t) in q.iter(world) {
         let k = id.0 as usize;
-        (b.x[k], b.v[k], b.w[k], b.r[k], b.m[k], b.material[k], b.motion[k], b.force[k]) = (x.0, v.0, w.0, r.0, m.0, mat.0, *motion, f.0);
+        (b.x[k], b.v[k], b.w[k], b.r[k], b.m[k], b.material[k], b.motion[k], b.force[k], b.torque[k]) = (x.0, v.0, w.0, r.0, m.0, mat.0, *motion, f.0, t.0);
         // Undo the final half-kick: the velocities the contact laws were evaluated with.
         (b.v_half[k], b.w_half[k]) = match motion {
             Motion::Free => (v.0 - (f.0 / m.0 + g) * (0.5 * dt), w.0 - t.0 / inertia.0 * (0.5 * dt)),
@@ -178,18 +180,20 @@ pub fn accumulate_energy_ledger(world: &mut World) {
     }
     for p in 0..b.x.len() {
         match b.motion[p] {
-            // A driven particle's drive cancels the force on it: it does −F · v.
-            Motion::Driven => step.input -= b.force[p].dot(b.v[p]),
+            // A driven particle's drive cancels the force and torque on it: it does −F · v − T · ω.
+            Motion::Driven => step.input -= b.force[p].dot(b.v[p]) + b.torque[p].dot(b.w[p]),
             Motion::Free => {
+                // Damping acted with the mid-step velocity, and works at the end-of-step one.
                 if let Some(c) = world.get_resource::<Damping>() {
-                    step.global_damping += c.0 * b.m[p] * b.v[p].length_squared();
+                    step.global_damping += c.0 * b.m[p] * b.v_half[p].dot(b.v[p]);
                 }
             }
             Motion::Fixed => {}
         }
     }
     if let Some(loads) = world.get_resource::<ExternalLoads>() {
-        step.input += loads.0.iter().map(|&(row, f)| f.dot(b.v[row as usize])).sum::<f64>();
+        // Loads of batches not spawned yet have no particle yet.
+        step.input += loads.0.iter().filter_map(|&(row, f)| b.v.get(row as usize).map(|v| f.dot(*v))).sum::<f64>();
     }
     let mut totals = world.get_resource_or_init::<LedgerTotals>();
     totals.damping += step.damping * dt;

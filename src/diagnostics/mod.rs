@@ -178,11 +178,22 @@ pub fn positions_by_id(world: &mut World) -> Vec<DVec3> {
     x
 }
 
+/// Radii by id.
+pub fn radii_by_id(world: &mut World) -> Vec<f64> {
+    let mut q = world.query_filtered::<(&ParticleId, &Radius), With<Particle>>();
+    let mut r = vec![0.0; q.iter(world).len()];
+    for (id, radius) in q.iter(world) {
+        r[id.0 as usize] = radius.0;
+    }
+    r
+}
+
 /// Calls `visit(force on the target, contact point)` for every touching contact between
 /// a particle of `group` and a target particle or wall, in a fixed order.
 pub fn for_each_target_contact(world: &mut World, group: u16, targets: &Targets, mut visit: impl FnMut(DVec3, DVec3)) {
     let groups = groups_by_id(world);
     let x = positions_by_id(world);
+    let r = radii_by_id(world);
     if let (Some(list), Some(contacts)) = (world.get_resource::<NeighborList>(), world.get_resource::<PairContacts>()) {
         for (k, &[i, j]) in list.pairs.iter().enumerate() {
             if contacts.normal[k] == 0.0 {
@@ -190,7 +201,10 @@ pub fn for_each_target_contact(world: &mut World, group: u16, targets: &Targets,
             }
             let (i, j) = (i as usize, j as usize);
             let f_on_i = contacts.output[k].force;
-            let point = 0.5 * (x[i] + x[j]);
+            // The contact point, R − δ/2 from i's centre towards j.
+            let d = x[j] - x[i];
+            let dist = d.length();
+            let point = x[i] + (r[i] - 0.5 * (r[i] + r[j] - dist)) * d / dist;
             if groups[i] == group && targets.groups[groups[j] as usize] {
                 visit(-f_on_i, point);
             } else if groups[j] == group && targets.groups[groups[i] as usize] {
@@ -205,7 +219,8 @@ pub fn for_each_target_contact(world: &mut World, group: u16, targets: &Targets,
             }
             for k in walls.start[p] as usize..walls.start[p + 1] as usize {
                 if walls.normal[k] != 0.0 && targets.walls[walls.keys[k].0 as usize] {
-                    visit(-walls.force[k], x[p]);
+                    let (n, delta) = walls.geometry[k];
+                    visit(-walls.force[k], x[p] + (r[p] - 0.5 * delta) * n);
                 }
             }
         }

@@ -41,7 +41,9 @@ impl SeriesCsv {
     /// Reads a CSV written by a run; errors name the file and line.
     pub fn read(path: &std::path::Path) -> Result<Self, String> {
         let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let mut lines = text.lines();
+        // A run still writing (or killed) may have left a last line without its newline.
+        let complete = if text.ends_with('\n') { &text[..] } else { &text[..text.rfind('\n').map_or(0, |k| k + 1)] };
+        let mut lines = complete.lines();
         let headers: Vec<String> = lines.next().ok_or_else(|| format!("{} is empty", path.display()))?.split(',').map(str::to_owned).collect();
         let mut rows = Vec::new();
         for (k, line) in lines.enumerate() {
@@ -149,7 +151,9 @@ impl SeriesTable {
         }
         let w = self.writer.as_mut().expect("opened above");
         let cells: Vec<String> = self.current.iter().map(|v| format!("{v:.9e}")).collect();
-        writeln!(w, "{}", cells.join(","))
+        writeln!(w, "{}", cells.join(","))?;
+        // One row per sampling interval: flushing each keeps the file readable during a run.
+        w.flush()
     }
 
     /// Peak of every column but time.
@@ -201,7 +205,8 @@ impl SeriesTable {
         if let Some(dir) = &self.plot_dir {
             std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
             for (c, col) in self.columns.iter().enumerate().skip(1) {
-                let path = dir.join(format!("{}.png", col.name));
+                let file: String = col.name.chars().map(|c| if c.is_alphanumeric() || c == '_' || c == '-' { c } else { '_' }).collect();
+                let path = dir.join(format!("{file}.png"));
                 let y = if col.unit.is_empty() { col.name.clone() } else { format!("{} ({})", col.name, col.unit) };
                 // NaN marks "not yet defined" (W_k before impact): left out of the curve.
                 let points = self.series(c).into_iter().filter(|p| p.1.is_finite()).collect();

@@ -60,11 +60,14 @@ impl Diagnostic for CableTension {
         let groups = groups_by_id(world);
         let x = positions_by_id(world);
         let fixed = fixed_by_id(world);
-        let shape = self.shape.get_or_insert_with(|| {
+        if self.shape.is_none() {
+            // Fixed at the first sample that sees the cable (it may spawn later).
             let ids: Vec<usize> = (0..groups.len()).filter(|&p| groups[p] == self.group).collect();
-            let (first, last, mid) = (ids[0], ids[ids.len() - 1], ids[ids.len() / 2]);
-            CableShape { start: x[first], end: x[last], mid_id: mid, mid_initial: x[mid] }
-        });
+            let (Some(&first), Some(&last)) = (ids.first(), ids.last()) else { return vec![f64::NAN; 4] };
+            let mid = ids[ids.len() / 2];
+            self.shape = Some(CableShape { start: x[first], end: x[last], mid_id: mid, mid_initial: x[mid] });
+        }
+        let shape = self.shape.as_ref().expect("set above");
         let (mut tension, mut anchors) = (0.0f64, [DVec3::ZERO; 2]);
         let mut q = world.query::<(&Bond, &BondState)>();
         for (b, s) in q.iter(world) {

@@ -157,6 +157,11 @@ impl Scene {
             };
             let group = match &generator.name {
                 Some(name) => {
+                    if groups.contains(name) {
+                        return Err(src
+                            .error_at(&format!("\"{name}\""), format!("the generator name \"{name}\" is used twice (first here): diagnostics could not tell the two apart"))
+                            .with_hint("give each generator its own name, or leave the name out"));
+                    }
                     groups.push(name.clone());
                     (groups.len() - 1) as u16
                 }
@@ -399,6 +404,9 @@ fn check_output_names(outputs: &[super::OutputSpec], groups: &[String], walls: &
                     if *direction == DVec3::ZERO {
                         return Err(src.error_at("direction", "the direction of a Front diagnostic must not be zero"));
                     }
+                }
+                SeriesSpec::Cable { direction: Some(d), .. } if *d == DVec3::ZERO => {
+                    return Err(src.error_at("direction", "the direction of a Cable diagnostic must not be zero"));
                 }
                 SeriesSpec::DeadZone { group: g, .. } | SeriesSpec::Approach { group: g, .. } | SeriesSpec::Cable { group: g, .. } | SeriesSpec::Mesh { group: g } => group(g)?,
                 SeriesSpec::Force { group: g, on, normal, .. } => {
