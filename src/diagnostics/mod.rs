@@ -158,42 +158,21 @@ impl Targets {
     }
 }
 
-/// Group of every particle, by id.
-pub fn groups_by_id(world: &mut World) -> Vec<u16> {
-    let mut q = world.query_filtered::<(&ParticleId, &GroupIndex), With<Particle>>();
-    let mut g = vec![0; q.iter(world).len()];
-    for (id, group) in q.iter(world) {
-        g[id.0 as usize] = group.0;
-    }
-    g
-}
-
-/// Positions by id.
-pub fn positions_by_id(world: &mut World) -> Vec<DVec3> {
-    let mut q = world.query_filtered::<(&ParticleId, &Position), With<Particle>>();
-    let mut x = vec![DVec3::ZERO; q.iter(world).len()];
-    for (id, p) in q.iter(world) {
-        x[id.0 as usize] = p.0;
-    }
-    x
-}
-
-/// Radii by id.
-pub fn radii_by_id(world: &mut World) -> Vec<f64> {
-    let mut q = world.query_filtered::<(&ParticleId, &Radius), With<Particle>>();
-    let mut r = vec![0.0; q.iter(world).len()];
-    for (id, radius) in q.iter(world) {
-        r[id.0 as usize] = radius.0;
-    }
-    r
+/// One component of every particle, indexed by particle id (ids are spawn order; table
+/// rows may differ while batches are still spawning).
+pub fn by_id<C: Component + Clone>(world: &mut World) -> Vec<C> {
+    let mut q = world.query_filtered::<(&ParticleId, &C), With<Particle>>();
+    let mut rows: Vec<(u32, C)> = q.iter(world).map(|(id, c)| (id.0, c.clone())).collect();
+    rows.sort_unstable_by_key(|r| r.0);
+    rows.into_iter().map(|r| r.1).collect()
 }
 
 /// Calls `visit(force on the target, contact point)` for every touching contact between
 /// a particle of `group` and a target particle or wall, in a fixed order.
 pub fn for_each_target_contact(world: &mut World, group: u16, targets: &Targets, mut visit: impl FnMut(DVec3, DVec3)) {
-    let groups = groups_by_id(world);
-    let x = positions_by_id(world);
-    let r = radii_by_id(world);
+    let groups: Vec<u16> = by_id::<GroupIndex>(world).into_iter().map(|g| g.0).collect();
+    let x: Vec<DVec3> = by_id::<Position>(world).into_iter().map(|p| p.0).collect();
+    let r: Vec<f64> = by_id::<Radius>(world).into_iter().map(|r| r.0).collect();
     if let (Some(list), Some(contacts)) = (world.get_resource::<NeighborList>(), world.get_resource::<PairContacts>()) {
         for (k, &[i, j]) in list.pairs.iter().enumerate() {
             if contacts.normal[k] == 0.0 {

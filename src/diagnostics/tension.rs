@@ -2,21 +2,19 @@
 //! each anchor and the deflection of its mid-point; per mesh the largest bond tension and
 //! where it is.
 
-use super::{groups_by_id, positions_by_id, Column, Diagnostic};
+use super::{by_id, Column, Diagnostic};
 use crate::bond::parallel_bond::bond_action;
 use crate::bond::{Bond, BondState};
 use crate::components::*;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 
-/// Motion of every particle, by id.
-fn fixed_by_id(world: &mut World) -> Vec<bool> {
-    let mut q = world.query_filtered::<(&ParticleId, &Motion), With<Particle>>();
-    let mut f = vec![false; q.iter(world).len()];
-    for (id, m) in q.iter(world) {
-        f[id.0 as usize] = *m == Motion::Fixed;
-    }
-    f
+/// Group, position and whether fixed, of every particle by id.
+fn particles_by_id(world: &mut World) -> (Vec<u16>, Vec<DVec3>, Vec<bool>) {
+    let groups = by_id::<GroupIndex>(world).into_iter().map(|g| g.0).collect();
+    let x = by_id::<Position>(world).into_iter().map(|p| p.0).collect();
+    let fixed = by_id::<Motion>(world).into_iter().map(|m| m == Motion::Fixed).collect();
+    (groups, x, fixed)
 }
 
 /// The ends and the mid-point of a cable, fixed at its first sample.
@@ -57,9 +55,7 @@ impl Diagnostic for CableTension {
     }
 
     fn sample(&mut self, world: &mut World) -> Vec<f64> {
-        let groups = groups_by_id(world);
-        let x = positions_by_id(world);
-        let fixed = fixed_by_id(world);
+        let (groups, x, fixed) = particles_by_id(world);
         if self.shape.is_none() {
             // Fixed at the first sample that sees the cable (it may spawn later).
             let ids: Vec<usize> = (0..groups.len()).filter(|&p| groups[p] == self.group).collect();
@@ -109,8 +105,7 @@ impl Diagnostic for MeshTension {
     }
 
     fn sample(&mut self, world: &mut World) -> Vec<f64> {
-        let groups = groups_by_id(world);
-        let x = positions_by_id(world);
+        let (groups, x, _) = particles_by_id(world);
         let mut best = (f64::NEG_INFINITY, DVec3::splat(f64::NAN));
         let mut q = world.query::<(&Bond, &BondState)>();
         for (b, s) in q.iter(world) {
