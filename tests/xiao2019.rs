@@ -6,37 +6,10 @@
 //! net catches the flow without breaking and its lower cables deflect downstream.
 
 mod common;
+use common::xiao2019_quick::{quick_variant, DEBRIS_COUNT, DEBRIS_SPEED};
 use flexdem::diagnostics::SeriesTable;
 use flexdem::scenario::Scene;
 use flexdem::Simulation;
-use std::path::Path;
-
-const DEBRIS_COUNT: f64 = 800.0;
-const DEBRIS_SPEED: f64 = 6.0;
-
-/// The scenario file with the quick debris source, duration and no recording or plots.
-fn quick_variant(file: &str) -> Scene {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(file);
-    let text = std::fs::read_to_string(&path).unwrap();
-    let replace = |text: String, from: &str, to: &str| {
-        assert!(text.contains(from), "{file} no longer contains {from:?}: update the quick variant");
-        text.replace(from, to)
-    };
-    let text = replace(text, "duration: 5.0,", "duration: 0.4,");
-    let text = replace(
-        text,
-        "material: \"debris\",\n            layout: RandomBox(radius_min: 0.1, radius_max: 0.1, count: 9740,\n                              min: (-7.3, -4.9, 6.25), max: (-2.3, 4.9, 9.75), seed: 2019),",
-        &format!("material: \"debris\", velocity: ({DEBRIS_SPEED}, 0, 0),
-            layout: RandomBox(radius_min: 0.1, radius_max: 0.1, count: {DEBRIS_COUNT},
-                              min: (0.2, -4.5, 0.0), max: (1.6, 4.5, 2.0), seed: 1),"),
-    );
-    let text = replace(text, "        Plots(dir: \"plots\"),\n", "");
-    let text = replace(text, "series: [\n", "series: [\n            Energy,\n");
-    let text = text.lines().filter(|l| !l.trim_start().starts_with("Rrd(")).collect::<Vec<_>>().join("\n");
-    let mut scene = Scene::from_str(file, &text, path.parent().unwrap()).unwrap_or_else(|e| panic!("{e}"));
-    scene.out_dir = std::env::temp_dir().join(format!("flexdem-quick-{file}"));
-    scene
-}
 
 fn run(scene: &Scene) -> Simulation {
     let mut sim = Simulation::new(scene).unwrap();

@@ -8,10 +8,16 @@ use std::time::Instant;
 /// Runs `scenario` (outputs off) for its duration, or `FLEXDEM_BENCH_STEPS` steps, on 1 and
 /// 2 threads, and prints the throughput and the final state's main figures.
 pub fn throughput(scenario: &str) {
-    let mut scene = Scene::load(Path::new(scenario)).unwrap_or_else(|e| panic!("{e}"));
+    let scene = Scene::load(Path::new(scenario)).unwrap_or_else(|e| panic!("{e}"));
+    let steps = scene.step_count();
+    throughput_of(scene, steps);
+}
+
+/// [`throughput`] of a scene already loaded, `steps` steps unless `FLEXDEM_BENCH_STEPS` says.
+pub fn throughput_of(mut scene: Scene, steps: u64) {
     scene.scenario.outputs.clear();
     let name = scene.scenario.name.clone();
-    let steps: u64 = std::env::var("FLEXDEM_BENCH_STEPS").ok().and_then(|s| s.parse().ok()).unwrap_or(scene.step_count());
+    let steps: u64 = std::env::var("FLEXDEM_BENCH_STEPS").ok().and_then(|s| s.parse().ok()).unwrap_or(steps);
     let n = scene.particle_count() as f64;
     let mut rates = Vec::new();
     for threads in [1, 2] {

@@ -1,7 +1,7 @@
 //! EDEM-style bond formation: at its time, an auto-bonding rule bonds every pair of its two
 //! materials whose contact radii overlap.
 
-use super::{Bond, BondState};
+use super::Bond;
 use crate::components::*;
 use crate::scenario::bonds::{auto_bond_pairs, AutoBond};
 use crate::scenario::bonds::ResolvedBondTypes;
@@ -41,8 +41,7 @@ pub fn form_auto_bonds(world: &mut World) {
     for rule in due {
         for (a, b) in auto_bond_pairs(&rule, &x, &mat) {
             if existing.insert((a, b)) {
-                let section = types.section(rule.kind, rows[a as usize].2, rows[b as usize].2);
-                new_bonds.push((Bond { i: a, j: b, kind: rule.kind, section, formed_at: time }, BondState::default()));
+                new_bonds.push(types.bond(rule.kind, (a, rows[a as usize].2), (b, rows[b as usize].2), time));
             }
         }
     }

@@ -1,17 +1,18 @@
 //! Bonded particles: the parallel bond ([`parallel_bond`]) between pairs of particles.
 //! Plugins: [`BondPlugin`] (forces), [`BreakagePlugin`] (failure).
 //!
-//! Bonds are entities ([`Bond`], [`BondState`]) in one table, so the hot loop reads them as
-//! dense slices. Each step: the Bond stage updates every bond's stored loads from the
-//! particles' motion; the Breakage stage removes the bonds that fail (and logs them); the
-//! PostForce stage adds the surviving bonds' forces to their particles, each particle
-//! summing its bonds in a fixed order. Hertz-Mindlin keeps acting where bonded spheres
-//! overlap.
+//! Bonds are entities ([`Bond`], [`BondState`], [`BondForce`]) in one table, so the hot loop
+//! reads them as dense slices. Each step: the Bond stage updates every bond's stored loads
+//! from the particles' motion, writes what the bond exerts and, when breakage is on, tests
+//! its strength (one pass while the loads are at hand; [`FailingBonds`] carries the result);
+//! the Breakage stage removes the bonds that failed (and logs them); the PostForce stage
+//! adds the surviving bonds' forces to their particles, each particle summing its bonds in
+//! a fixed order. Hertz-Mindlin keeps acting where bonded spheres overlap.
 
 pub mod formation;
 pub mod parallel_bond;
 
-pub use parallel_bond::{BondAction, BondLoads, BondParams, BreakCriterion, Section};
+pub use parallel_bond::{BondAction, BondLoads, BondParams, BreakCriterion, Section, Strength};
 
 use crate::broad_phase::group_starts;
 use crate::components::*;
@@ -23,11 +24,12 @@ use crate::solver::{Clock, SolverParams};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 pub use parallel_bond::elastic_energy;
-use parallel_bond::{bond_action, breaks, update_parallel_bond, BondKinematics};
+use parallel_bond::{bond_action, bond_stresses, fails, update_parallel_bond, BondKinematics};
 use rayon::prelude::*;
 
 /// A bond between the particles in table rows `i` and `j` (= their [`ParticleId`]s).
 #[derive(Component, Clone, Copy, Debug, PartialEq)]
+#[require(BondState, BondForce)]
 pub struct Bond {
     /// First particle.
     pub i: u32,
@@ -37,6 +39,8 @@ pub struct Bond {
     pub kind: u16,
     /// Cross-section.
     pub section: Section,
+    /// Strength of this type with this section.
+    pub strength: Strength,
     /// Simulated time the bond formed, s.
     pub formed_at: f64,
 }
@@ -47,6 +51,16 @@ pub struct BondState {
     /// Stored force and moments.
     pub loads: BondLoads,
 }
+
+/// What a bond exerts this step, from its stored loads ([`parallel_bond::bond_action`]);
+/// written by the update, summed per particle by [`apply_bond_forces`].
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct BondForce(pub BondAction);
+
+/// Bond table rows whose stresses reached their strength in this step's update, ascending;
+/// present when breakage is on.
+#[derive(Resource, Debug, Default)]
+pub struct FailingBonds(pub Vec<u32>);
 
 /// Parameters of every bond type, with their names.
 #[derive(Resource, Clone, Debug, Default)]
@@ -113,33 +127,51 @@ impl BondTopology {
 type BondKinematicsQuery<'w, 's> =
     Query<'w, 's, (&'static Position, &'static Velocity, &'static AngularVelocity), With<Particle>>;
 
-/// Updates every bond's stored loads and this step's action.
+/// Updates every bond's stored loads and this step's action; with breakage on, also
+/// lists the bonds that now fail (in the same pass, while the loads are at hand).
 pub fn update_bonds(
     types: Res<BondTypes>,
     solver: Res<SolverParams>,
+    failing: Option<ResMut<FailingBonds>>,
     particles: BondKinematicsQuery,
-    mut bonds: Query<(&Bond, &mut BondState)>,
+    mut bonds: Query<(&Bond, &mut BondState, &mut BondForce)>,
 ) {
     let Some((x, v, w)) = single_table(particles.contiguous_iter().expect("dense particle table")) else { return };
-    let Some((bond, mut state)) = single_table(bonds.contiguous_iter_mut().expect("dense bond table")) else { return };
+    let Some((bond, mut state, mut action)) = single_table(bonds.contiguous_iter_mut().expect("dense bond table")) else { return };
     let dt = solver.dt;
-    state.bypass_change_detection().par_chunks_mut(CHUNK).zip(bond.par_chunks(CHUNK)).for_each(|(states, bonds)| {
-        for (s, b) in states.iter_mut().zip(bonds) {
-            let (i, j) = (b.i as usize, b.j as usize);
-            let k = BondKinematics { x_i: x[i].0, x_j: x[j].0, v_i: v[i].0, v_j: v[j].0, w_i: w[i].0, w_j: w[j].0 };
-            update_parallel_bond(&types.params[b.kind as usize], &b.section, &mut s.loads, &k, dt);
-        }
-    });
+    let test_strength = failing.is_some();
+    let chunks: Vec<Vec<u32>> = (state.bypass_change_detection().par_chunks_mut(CHUNK), action.bypass_change_detection().par_chunks_mut(CHUNK))
+        .into_par_iter()
+        .zip(bond.par_chunks(CHUNK))
+        .enumerate()
+        .map(|(c, ((states, actions), bonds))| {
+            let mut failed = Vec::new();
+            for (q, ((s, a), b)) in states.iter_mut().zip(actions).zip(bonds).enumerate() {
+                let (i, j) = (b.i as usize, b.j as usize);
+                let k = BondKinematics { x_i: x[i].0, x_j: x[j].0, v_i: v[i].0, v_j: v[j].0, w_i: w[i].0, w_j: w[j].0 };
+                update_parallel_bond(&types.params[b.kind as usize], &b.section, &mut s.loads, &k, dt);
+                a.0 = bond_action(&s.loads);
+                if test_strength && fails(&b.strength, &s.loads).is_some() {
+                    failed.push((c * CHUNK + q) as u32);
+                }
+            }
+            failed
+        })
+        .collect();
+    if let Some(mut failing) = failing {
+        failing.0.clear();
+        failing.0.extend(chunks.into_iter().flatten());
+    }
 }
 
 /// Adds the bonds' forces and torques to their particles, in bond order per particle.
 pub fn apply_bond_forces(
     mut topology: ResMut<BondTopology>,
-    bonds: Query<(&Bond, &BondState)>,
+    bonds: Query<(&Bond, &BondForce)>,
     mut particles: Query<(&mut Force, &mut Torque), With<Particle>>,
 ) {
     let Some((mut force, mut torque)) = single_table(particles.contiguous_iter_mut().expect("dense particle table")) else { return };
-    let (bond, state): (&[Bond], &[BondState]) =
+    let (bond, action): (&[Bond], &[BondForce]) =
         single_table(bonds.contiguous_iter().expect("dense bond table")).unwrap_or((&[], &[]));
     if topology.stale || topology.bonds != bond.len() || topology.as_i_start.len() != force.len() + 1 {
         topology.rebuild(bond, force.len());
@@ -152,12 +184,12 @@ pub fn apply_bond_forces(
             for (q, (f, tq)) in fs.iter_mut().zip(ts).enumerate() {
                 let p = c * CHUNK + q;
                 for &b in &t.as_i[t.as_i_start[p] as usize..t.as_i_start[p + 1] as usize] {
-                    let a = bond_action(&state[b as usize].loads);
+                    let a = &action[b as usize].0;
                     f.0 -= a.force_on_j;
                     tq.0 += a.torque_on_i;
                 }
                 for &b in &t.as_j[t.as_j_start[p] as usize..t.as_j_start[p + 1] as usize] {
-                    let a = bond_action(&state[b as usize].loads);
+                    let a = &action[b as usize].0;
                     f.0 += a.force_on_j;
                     tq.0 += a.torque_on_j;
                 }
@@ -165,9 +197,10 @@ pub fn apply_bond_forces(
         });
 }
 
-/// Removes the bonds whose stresses reach their strength and records them.
+/// Removes the bonds the update found failing and records them.
 pub fn break_bonds(
     mut commands: Commands,
+    failing: Res<FailingBonds>,
     mut topology: ResMut<BondTopology>,
     types: Res<BondTypes>,
     clock: Res<Clock>,
@@ -177,19 +210,13 @@ pub fn break_bonds(
     positions: Query<&Position, With<Particle>>,
 ) {
     let Some((entity, bond, state)) = single_table(bonds.contiguous_iter().expect("dense bond table")) else { return };
-    let failing: Vec<usize> = (0..bond.len())
-        .into_par_iter()
-        .with_min_len(CHUNK)
-        .filter(|&b| breaks(&types.params[bond[b].kind as usize], &bond[b].section, &state[b].loads).is_some())
-        .collect();
-    if failing.is_empty() {
-        return;
-    }
     let x = single_table(positions.contiguous_iter().expect("dense particle table")).unwrap_or(&[]);
-    for b in failing {
+    for &b in &failing.0 {
+        let b = b as usize;
         let (bd, loads) = (&bond[b], &state[b].loads);
         let params = &types.params[bd.kind as usize];
-        let (criterion, sigma_max, tau_max) = breaks(params, &bd.section, loads).expect("failing");
+        let criterion = fails(&bd.strength, loads).expect("listed as failing by this step's update");
+        let (sigma_max, tau_max) = bond_stresses(&bd.section, loads);
         log.0.push(BrokenBond {
             time: clock.time + solver.dt,
             particles: (bd.i, bd.j),
@@ -245,7 +272,9 @@ impl Plugin for BreakagePlugin {
     }
     fn build(&self, _scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
         world.init_resource::<BrokenBonds>();
-        schedule.add_systems(break_bonds.in_set(StepSet::Breakage));
+        world.init_resource::<FailingBonds>();
+        let any_failing = |f: Res<FailingBonds>| !f.0.is_empty();
+        schedule.add_systems(break_bonds.run_if(any_failing).in_set(StepSet::Breakage));
         Ok(())
     }
 }

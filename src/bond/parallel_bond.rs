@@ -166,16 +166,47 @@ pub fn bond_stresses(s: &Section, loads: &BondLoads) -> (f64, f64) {
     (sigma, tau)
 }
 
-/// The criterion a bond fails by, if any.
-pub fn breaks(p: &BondParams, s: &Section, loads: &BondLoads) -> Option<(BreakCriterion, f64, f64)> {
-    let (sigma, tau) = bond_stresses(s, loads);
-    if sigma >= p.sigma_c {
-        Some((BreakCriterion::Tension, sigma, tau))
-    } else if tau >= p.tau_c {
-        Some((BreakCriterion::Shear, sigma, tau))
-    } else {
-        None
+/// A bond's strength as the reciprocal of each load that breaks it alone, so that the
+/// test each step needs neither a square root nor a division (it runs for every bond):
+/// σ_max ≥ σ_c ⇔ |M_t| R_B/(σ_c I) ≥ 1 + F_n/(σ_c A), τ_max ≥ τ_c ⇔ |F_t|/(τ_c A) ≥ 1 − |M_n| R_B/(τ_c J).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Strength {
+    /// 1/(σ_c A), 1/N.
+    per_tension: f64,
+    /// (R_B/(σ_c I))², 1/(N·m)².
+    per_bending_sq: f64,
+    /// (1/(τ_c A))², 1/N².
+    per_shear_sq: f64,
+    /// R_B/(τ_c J), 1/(N·m).
+    per_twist: f64,
+}
+
+impl Strength {
+    /// The strength of a bond of type `p` and section `s` (infinite strengths give zeros).
+    pub fn new(p: &BondParams, s: &Section) -> Self {
+        let square = |x: f64| x * x;
+        Self {
+            per_tension: 1.0 / (p.sigma_c * s.area),
+            per_bending_sq: square(s.radius / (p.sigma_c * s.i)),
+            per_shear_sq: square(1.0 / (p.tau_c * s.area)),
+            per_twist: s.radius / (p.tau_c * s.j),
+        }
     }
+}
+
+/// The criterion a bond fails by, if any (tension first). Equivalent to comparing
+/// [`bond_stresses`] with σ_c and τ_c, in the form of [`Strength`].
+#[inline]
+pub fn fails(st: &Strength, loads: &BondLoads) -> Option<BreakCriterion> {
+    let tension_left = 1.0 + loads.f_n * st.per_tension;
+    if tension_left <= 0.0 || loads.m_t.length_squared() * st.per_bending_sq >= tension_left * tension_left {
+        return Some(BreakCriterion::Tension);
+    }
+    let shear_left = 1.0 - loads.m_n.abs() * st.per_twist;
+    if shear_left <= 0.0 || loads.f_t.length_squared() * st.per_shear_sq >= shear_left * shear_left {
+        return Some(BreakCriterion::Shear);
+    }
+    None
 }
 
 #[cfg(test)]
@@ -250,6 +281,7 @@ mod tests {
     #[test]
     fn compression_never_breaks_in_tension() {
         let s = Section::of_radius(R);
+        let breaks = |_: &BondParams, s: &Section, loads: &BondLoads| fails(&Strength::new(&P, s), loads).map(|c| (c,));
         // Heavy compression plus the largest bending the criterion allows with no axial load.
         let m_limit = P.sigma_c * s.i / s.radius;
         for scale in [0.0, 0.5, 0.999] {
@@ -260,5 +292,27 @@ mod tests {
         assert_eq!(breaks(&P, &s, &tension).map(|b| b.0), Some(BreakCriterion::Tension));
         let shear = BondLoads { f_t: DVec3::new(0.0, 0.0, P.tau_c * s.area), ..Default::default() };
         assert_eq!(breaks(&P, &s, &shear).map(|b| b.0), Some(BreakCriterion::Shear));
+    }
+
+    #[test]
+    fn strength_test_agrees_with_the_stresses() {
+        // Mixed loads scaled to 0.999 and 1.001 of the critical stress, for each criterion.
+        let s = Section::of_radius(R);
+        let st = Strength::new(&P, &s);
+        let unbreakable = Strength::new(&BondParams { sigma_c: f64::INFINITY, tau_c: f64::INFINITY, ..P }, &s);
+        for (f_n, m_t, f_t, m_n) in [(-1e7, 2e4, 3e6, 1e3), (5e7, 4e5, 1e7, -2e4), (-2e8, 0.0, 0.0, 3e4)] {
+            let loads = BondLoads { f_n, m_t: DVec3::new(0.0, m_t, 0.0), f_t: DVec3::new(f_t, 0.0, 0.0), m_n, ..Default::default() };
+            assert_eq!(fails(&unbreakable, &loads), None);
+            let (sigma, tau) = bond_stresses(&s, &loads);
+            // Scale the loads so that σ_max (or τ_max) is `x` of its strength.
+            for x in [0.999, 1.001] {
+                let scaled = BondLoads { f_n: f_n * x * P.sigma_c / sigma, m_t: loads.m_t * x * P.sigma_c / sigma, f_t: DVec3::ZERO, m_n: 0.0, ..loads };
+                if sigma > 0.0 {
+                    assert_eq!(fails(&st, &scaled), (x > 1.0).then_some(BreakCriterion::Tension), "σ at {x} of σ_c");
+                }
+                let scaled = BondLoads { f_n: 0.0, m_t: DVec3::ZERO, f_t: loads.f_t * x * P.tau_c / tau, m_n: m_n * x * P.tau_c / tau, ..loads };
+                assert_eq!(fails(&st, &scaled), (x > 1.0).then_some(BreakCriterion::Shear), "τ at {x} of τ_c");
+            }
+        }
     }
 }

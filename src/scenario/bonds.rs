@@ -2,7 +2,7 @@
 
 use super::load::Source;
 use super::{AutoBondSpec, BondRadius, BondTypeSpec, ScenarioError};
-use crate::bond::{BondParams, BondTypes, Section};
+use crate::bond::{Bond, BondParams, BondTypes, Section, Strength};
 use crate::material::MaterialTable;
 use glam::DVec3;
 
@@ -37,12 +37,15 @@ impl ResolvedBondTypes {
         })
     }
 
-    /// Cross-section of a bond of type `kind` between spheres of radii `r_i`, `r_j`.
-    pub fn section(&self, kind: u16, r_i: f64, r_j: f64) -> Section {
-        Section::of_radius(match self.radius[kind as usize] {
+    /// A bond of type `kind` between particles `i` and `j` of radii `r_i`, `r_j`, formed at
+    /// `formed_at`.
+    pub fn bond(&self, kind: u16, (i, r_i): (u32, f64), (j, r_j): (u32, f64), formed_at: f64) -> Bond {
+        let section = Section::of_radius(match self.radius[kind as usize] {
             BondRadius::Absolute(r) => r,
             BondRadius::Scale(f) => f * r_i.min(r_j),
-        })
+        });
+        let strength = Strength::new(&self.types.params[kind as usize], &section);
+        Bond { i, j, kind, section, strength, formed_at }
     }
 }
 

@@ -203,12 +203,8 @@ impl Scene {
             pairs.sort_unstable();
             let bonds = pairs
                 .iter()
-                .map(|&(a, b)| Bond {
-                    i: a,
-                    j: b,
-                    kind: bond_kind,
-                    section: bond_types.section(bond_kind, placed[a as usize].radius, placed[b as usize].radius),
-                    formed_at: generator.start_time,
+                .map(|&(a, b)| {
+                    bond_types.bond(bond_kind, (a, placed[a as usize].radius), (b, placed[b as usize].radius), generator.start_time)
                 })
                 .collect();
             batches.push(SpawnBatch { start_time: generator.start_time, particles, bonds, load: generator.load });
@@ -355,8 +351,8 @@ fn bond_limit(batches: &[SpawnBatch], auto_bonds: &[AutoBond], types: &ResolvedB
     // Rules that fire later are estimated from the initial positions as well.
     for rule in auto_bonds {
         for (a, b) in auto_bond_pairs(rule, &x, &mat) {
-            let section = types.section(rule.kind, radius[a as usize], radius[b as usize]);
-            bonds.push((a, b, section, types.types.params[rule.kind as usize]));
+            let bond = types.bond(rule.kind, (a, radius[a as usize]), (b, radius[b as usize]), rule.at);
+            bonds.push((a, b, bond.section, types.types.params[rule.kind as usize]));
         }
     }
     let mass: Vec<f64> = all().map(|p| p.mass.0).collect();

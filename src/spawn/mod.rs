@@ -29,7 +29,7 @@ pub fn spawn_due(world: &mut World) {
     for batch in due {
         world.spawn_batch(batch.particles);
         if !batch.bonds.is_empty() {
-            world.spawn_batch(batch.bonds.into_iter().map(|b| (b, crate::bond::BondState::default())));
+            world.spawn_batch(batch.bonds);
             if let Some(mut topology) = world.get_resource_mut::<crate::bond::BondTopology>() {
                 topology.stale = true;
             }

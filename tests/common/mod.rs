@@ -7,6 +7,8 @@ use flexdem::{Scene, Simulation};
 use std::path::Path;
 use std::process::Command;
 
+pub mod xiao2019_quick;
+
 /// Resolves scenario text; panics with the located error if it is invalid.
 pub fn scene(ron: &str) -> Scene {
     Scene::from_str("test.ron", ron, Path::new(".")).unwrap_or_else(|e| panic!("{e}"))
