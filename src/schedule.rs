@@ -9,8 +9,9 @@
 //!    more than half the skin.
 //! 4. [`StepSet::Contact`]: Hertz-Mindlin particle–particle, then particle–wall, then
 //!    rolling friction; forces and torques are summed per particle in a fixed order.
-//! 5. [`StepSet::Bond`]: every parallel bond updates its stored force and moments.
-//! 6. [`StepSet::Breakage`]: bonds whose stresses reach their strength are removed and logged.
+//! 5. [`StepSet::Bond`]: every parallel bond updates its stored force and moments, what it
+//!    exerts, and whether its stresses reach its strength (one pass over the bonds).
+//! 6. [`StepSet::Breakage`]: the bonds that failed are removed and logged (runs only then).
 //! 7. [`StepSet::PostForce`]: the surviving bonds' forces are added to their particles, then
 //!    constant loads and global damping (and, later, dissipators).
 //! 8. [`StepSet::IntegrateFinal`]: second half-kick, stability watchdog, clock advance.
