@@ -132,10 +132,13 @@ type BondKinematicsQuery<'w, 's> =
 pub fn update_bonds(
     types: Res<BondTypes>,
     solver: Res<SolverParams>,
-    failing: Option<ResMut<FailingBonds>>,
+    mut failing: Option<ResMut<FailingBonds>>,
     particles: BondKinematicsQuery,
     mut bonds: Query<(&Bond, &mut BondState, &mut BondForce)>,
 ) {
+    if let Some(failing) = failing.as_mut() {
+        failing.0.clear();
+    }
     let Some((x, v, w)) = single_table(particles.contiguous_iter().expect("dense particle table")) else { return };
     let Some((bond, mut state, mut action)) = single_table(bonds.contiguous_iter_mut().expect("dense bond table")) else { return };
     let dt = solver.dt;
@@ -159,7 +162,6 @@ pub fn update_bonds(
         })
         .collect();
     if let Some(mut failing) = failing {
-        failing.0.clear();
         failing.0.extend(chunks.into_iter().flatten());
     }
 }

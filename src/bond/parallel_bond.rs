@@ -281,17 +281,17 @@ mod tests {
     #[test]
     fn compression_never_breaks_in_tension() {
         let s = Section::of_radius(R);
-        let breaks = |_: &BondParams, s: &Section, loads: &BondLoads| fails(&Strength::new(&P, s), loads).map(|c| (c,));
+        let st = Strength::new(&P, &s);
         // Heavy compression plus the largest bending the criterion allows with no axial load.
         let m_limit = P.sigma_c * s.i / s.radius;
         for scale in [0.0, 0.5, 0.999] {
             let loads = BondLoads { f_n: 1e12, m_t: DVec3::new(0.0, scale * m_limit, 0.0), ..Default::default() };
-            assert_eq!(breaks(&P, &s, &loads), None);
+            assert_eq!(fails(&st, &loads), None);
         }
         let tension = BondLoads { f_n: -P.sigma_c * s.area, ..Default::default() };
-        assert_eq!(breaks(&P, &s, &tension).map(|b| b.0), Some(BreakCriterion::Tension));
+        assert_eq!(fails(&st, &tension), Some(BreakCriterion::Tension));
         let shear = BondLoads { f_t: DVec3::new(0.0, 0.0, P.tau_c * s.area), ..Default::default() };
-        assert_eq!(breaks(&P, &s, &shear).map(|b| b.0), Some(BreakCriterion::Shear));
+        assert_eq!(fails(&st, &shear), Some(BreakCriterion::Shear));
     }
 
     #[test]

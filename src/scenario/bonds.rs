@@ -37,13 +37,18 @@ impl ResolvedBondTypes {
         })
     }
 
+    /// Cross-section of a bond of type `kind` between spheres of radii `r_i`, `r_j`.
+    pub fn section(&self, kind: u16, r_i: f64, r_j: f64) -> Section {
+        Section::of_radius(match self.radius[kind as usize] {
+            BondRadius::Absolute(r) => r,
+            BondRadius::Scale(f) => f * r_i.min(r_j),
+        })
+    }
+
     /// A bond of type `kind` between particles `i` and `j` of radii `r_i`, `r_j`, formed at
     /// `formed_at`.
     pub fn bond(&self, kind: u16, (i, r_i): (u32, f64), (j, r_j): (u32, f64), formed_at: f64) -> Bond {
-        let section = Section::of_radius(match self.radius[kind as usize] {
-            BondRadius::Absolute(r) => r,
-            BondRadius::Scale(f) => f * r_i.min(r_j),
-        });
+        let section = self.section(kind, r_i, r_j);
         let strength = Strength::new(&self.types.params[kind as usize], &section);
         Bond { i, j, kind, section, strength, formed_at }
     }

@@ -351,8 +351,8 @@ fn bond_limit(batches: &[SpawnBatch], auto_bonds: &[AutoBond], types: &ResolvedB
     // Rules that fire later are estimated from the initial positions as well.
     for rule in auto_bonds {
         for (a, b) in auto_bond_pairs(rule, &x, &mat) {
-            let bond = types.bond(rule.kind, (a, radius[a as usize]), (b, radius[b as usize]), rule.at);
-            bonds.push((a, b, bond.section, types.types.params[rule.kind as usize]));
+            let section = types.section(rule.kind, radius[a as usize], radius[b as usize]);
+            bonds.push((a, b, section, types.types.params[rule.kind as usize]));
         }
     }
     let mass: Vec<f64> = all().map(|p| p.mass.0).collect();
