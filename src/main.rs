@@ -167,6 +167,9 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    for warning in &scene.warnings {
+        eprintln!("{}", warning.as_warning());
+    }
     match cli.command {
         Command::Check { .. } => check(&scene),
         Command::Calibrate { .. } | Command::Estimate { .. } | Command::Plot { .. } => unreachable!("handled above"),

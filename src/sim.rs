@@ -4,7 +4,7 @@ use crate::components::*;
 use crate::plugin::all_plugins;
 use crate::scenario::Scene;
 use crate::schedule::new_step_schedule;
-use crate::solver::{Blowup, BlowupReason, BlowupReport, Clock, SolverParams};
+use crate::solver::{Blowup, BlowupReason, BlowupReport, Clock, SolverParams, StabilityContext};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use std::fmt;
@@ -25,12 +25,15 @@ impl fmt::Display for RunError {
                     BlowupReason::TooFast { distance, radius } => {
                         format!("moved {distance:.3e} m in one step, more than the smallest radius {radius:.3e} m,")
                     }
+                    BlowupReason::EnergyCreated { excess } => format!(
+                        "(the fastest) shows that the scene holds {:.1} % of its energy in play more than it started with plus its input,",
+                        100.0 * excess
+                    ),
                 };
                 write!(
                     f,
-                    "the state of particle {} {what} at step {} (t = {:.6e} s): position {:?}, velocity {:?}. \
-                     The run is unstable: a time step above the stability limit (see `flexdem check`) or particles starting on top of each other",
-                    r.particle, r.step, r.time, r.position.to_array(), r.velocity.to_array()
+                    "the state of particle {} {what} at step {} (t = {:.6e} s): position {:?}, velocity {:?}. The run is unstable. Likely cause: {}",
+                    r.particle, r.step, r.time, r.position.to_array(), r.velocity.to_array(), r.cause
                 )
             }
         }
@@ -65,6 +68,8 @@ pub struct Simulation {
     pub enabled: Vec<(&'static str, String)>,
     /// Steps the scenario's duration covers.
     pub total_steps: u64,
+    /// (first particle id, start time) of every spawn batch, in id order.
+    spawn_times: Vec<(u32, f64)>,
 }
 
 impl Simulation {
@@ -89,16 +94,19 @@ impl Simulation {
         if world.contains_resource::<crate::spawn::PendingSpawns>() {
             crate::spawn::spawn_due(&mut world);
         }
-        Ok(Self { world, schedule, enabled, total_steps: scene.step_count() })
+        let spawn_times = scene.spawns.iter().filter_map(|b| Some((b.particles.first()?.id.0, b.start_time))).collect();
+        Ok(Self { world, schedule, enabled, total_steps: scene.step_count(), spawn_times })
     }
 
     /// Runs one step.
     pub fn step(&mut self) -> Result<(), RunError> {
         self.schedule.run(&mut self.world);
-        match &self.world.resource::<Blowup>().0 {
-            Some(report) => Err(RunError::NonFinite(report.clone())),
-            None => Ok(()),
-        }
+        let Some(mut report) = self.world.resource::<Blowup>().0.clone() else { return Ok(()) };
+        let dt = self.world.resource::<SolverParams>().dt;
+        let context = *self.world.resource::<StabilityContext>();
+        let spawned_at = self.spawn_times.iter().rev().find(|(first, _)| *first <= report.particle).map(|s| s.1);
+        report.cause = report.likely_cause(dt, &context, spawned_at);
+        Err(RunError::NonFinite(report))
     }
 
     /// Runs `n` steps, calling `progress` after each.

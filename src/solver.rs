@@ -43,6 +43,8 @@ pub struct BlowupReport {
     pub position: DVec3,
     /// Velocity.
     pub velocity: DVec3,
+    /// The likely cause, as far as the scene tells (filled in when the run stops).
+    pub cause: String,
 }
 
 /// What the stability watchdog saw.
@@ -58,4 +60,50 @@ pub enum BlowupReason {
         /// The smallest radius, m.
         radius: f64,
     },
+    /// The scene holds more energy than it started with plus its input (see
+    /// [`crate::integrate::energy_watch`]).
+    EnergyCreated {
+        /// The excess as a fraction of the largest energy in play.
+        excess: f64,
+    },
+}
+
+/// What the watchdog needs to name the likely cause of a blow-up.
+#[derive(Resource, Clone, Copy, Debug)]
+pub struct StabilityContext {
+    /// The binding stability limit of the step, s.
+    pub limit: f64,
+    /// Which limit binds ("Rayleigh" or "bond stiffness").
+    pub which: &'static str,
+    /// Global damping c, 1/s.
+    pub damping: f64,
+}
+
+impl BlowupReport {
+    /// The likely cause of a blow-up, from the step, the damping and the particle's story.
+    pub fn likely_cause(&self, dt: f64, context: &StabilityContext, spawned_at: Option<f64>) -> String {
+        let c_dt = context.damping * dt;
+        if c_dt >= 1.0 {
+            return format!("global damping c Δt = {c_dt:.3} ≥ 1 reverses the velocities every step: lower solver.damping");
+        }
+        if dt > context.limit {
+            return format!(
+                "the time step is {:.2} × the {} limit (allow_unstable_dt is set): lower dt",
+                dt / context.limit,
+                context.which
+            );
+        }
+        if let Some(t) = spawned_at.filter(|t| self.time - t <= 20.0 * dt) {
+            return format!(
+                "particle {} entered the scene {:.0} steps earlier (t = {t:.6e} s): it was probably created overlapping another particle or a wall",
+                self.particle,
+                (self.time - t) / dt
+            );
+        }
+        format!(
+            "the time step is {:.0} % of the {} limit, which bounds contacts at rest: impacts this fast need a smaller fraction (or stiffer walls are being crossed)",
+            100.0 * dt / context.limit,
+            context.which
+        )
+    }
 }

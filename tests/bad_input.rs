@@ -34,7 +34,7 @@ fn missing_material() {
 
 #[test]
 fn dt_above_the_rayleigh_limit() {
-    rejects("dt_above_limit.ron", "1:24", "is above the Rayleigh limit 5.4632e-4 s");
+    rejects("dt_above_limit.ron", "1:28", "is above the Rayleigh limit 5.4632e-4 s");
 }
 
 #[test]
@@ -44,7 +44,7 @@ fn vector_written_as_a_list() {
 
 #[test]
 fn missing_interaction() {
-    rejects("missing_interaction.ron", "3:5", "no interaction is given between \"rock\" and \"rock\"");
+    rejects("missing_interaction.ron", "3:19", "no interaction is given between \"rock\" and \"rock\"");
 }
 
 #[test]
@@ -74,7 +74,7 @@ fn unknown_field_inside_a_layout() {
 
 #[test]
 fn skewed_rectangle() {
-    rejects("skewed_rectangle.ron", "5:39", "the rectangle edges u and v must be perpendicular");
+    rejects("skewed_rectangle.ron", "5:85", "the rectangle edges u and v must be perpendicular");
 }
 
 #[test]
@@ -97,5 +97,5 @@ fn diagnostic_of_an_unknown_group() {
 
 #[test]
 fn two_generators_with_one_name() {
-    rejects("duplicate_group.ron", "4:22", "the generator name \"debris\" is used twice (first here)");
+    rejects("duplicate_group.ron", "5:22", "the generator name \"debris\" is used twice");
 }

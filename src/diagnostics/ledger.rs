@@ -203,6 +203,56 @@ pub fn accumulate_energy_ledger(world: &mut World) {
     totals.input += step.input * dt;
 }
 
+/// The energy the scene holds, J.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HeldEnergy {
+    /// Kinetic energy of the free particles (translation and rotation).
+    pub kinetic: f64,
+    /// Their gravitational potential energy −m g·x.
+    pub potential: f64,
+    /// Elastic energy in the particle and wall contacts.
+    pub contact: f64,
+    /// Elastic energy in the bonds.
+    pub bond: f64,
+}
+
+impl HeldEnergy {
+    /// Their sum.
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.potential + self.contact + self.bond
+    }
+}
+
+/// What the scene holds now: kinetic, potential and elastic energy.
+pub fn held_energy(world: &mut World) -> HeldEnergy {
+    let b = bodies(world);
+    let g = world.resource::<SolverParams>().gravity;
+    let mut q = world.query_filtered::<(&ParticleId, &MomentOfInertia), With<Particle>>();
+    let mut kinetic = 0.0;
+    let mut potential = 0.0;
+    for (id, inertia) in q.iter(world) {
+        let p = id.0 as usize;
+        if b.motion[p] == Motion::Free {
+            kinetic += 0.5 * b.m[p] * b.v[p].length_squared() + 0.5 * inertia.0 * b.w[p].length_squared();
+            potential -= b.m[p] * g.dot(b.x[p]);
+        }
+    }
+    let walls = wall_velocities(world);
+    let mut contact = 0.0;
+    for_each_contact(world, &b, &walls, |t| {
+        let p = &t.point;
+        contact += hertz_normal_energy(t.c.e_star, p.r_star, p.delta_n) + tangential_energy(t.c.g_star, p.r_star, p.delta_n, t.shear);
+    });
+    let bond = match world.get_resource::<BondTypes>().cloned() {
+        Some(types) => {
+            let mut q = world.query::<(&Bond, &BondState)>();
+            q.iter(world).map(|(bd, s)| elastic_energy(&types.params[bd.kind as usize], &bd.section, &s.loads)).sum()
+        }
+        None => 0.0,
+    };
+    HeldEnergy { kinetic, potential, contact, bond }
+}
+
 /// The ledger's series.
 #[derive(Default)]
 pub struct EnergyLedger {
@@ -221,31 +271,7 @@ impl Diagnostic for EnergyLedger {
     }
 
     fn sample(&mut self, world: &mut World) -> Vec<f64> {
-        let b = bodies(world);
-        let g = world.resource::<SolverParams>().gravity;
-        let mut q = world.query_filtered::<(&ParticleId, &MomentOfInertia), With<Particle>>();
-        let mut kinetic = 0.0;
-        let mut potential = 0.0;
-        for (id, inertia) in q.iter(world) {
-            let p = id.0 as usize;
-            if b.motion[p] == Motion::Free {
-                kinetic += 0.5 * b.m[p] * b.v[p].length_squared() + 0.5 * inertia.0 * b.w[p].length_squared();
-                potential -= b.m[p] * g.dot(b.x[p]);
-            }
-        }
-        let walls = wall_velocities(world);
-        let mut contact = 0.0;
-        for_each_contact(world, &b, &walls, |t| {
-            let p = &t.point;
-            contact += hertz_normal_energy(t.c.e_star, p.r_star, p.delta_n) + tangential_energy(t.c.g_star, p.r_star, p.delta_n, t.shear);
-        });
-        let bond = match world.get_resource::<BondTypes>().cloned() {
-            Some(types) => {
-                let mut q = world.query::<(&Bond, &BondState)>();
-                q.iter(world).map(|(bd, s)| elastic_energy(&types.params[bd.kind as usize], &bd.section, &s.loads)).sum()
-            }
-            None => 0.0,
-        };
+        let HeldEnergy { kinetic, potential, contact, bond } = held_energy(world);
         let broken = world.get_resource::<BrokenBonds>().map_or(0.0, |l| l.0.iter().map(|b| b.energy).sum());
         let t = world.get_resource::<LedgerTotals>().copied().unwrap_or_default();
         let held = kinetic + potential + contact + bond;

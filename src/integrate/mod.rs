@@ -5,12 +5,15 @@
 //! guard. Gravity is an acceleration applied in the kicks, not a force. Fixed particles are
 //! not integrated; driven ones drift at their own velocity and are never kicked.
 
+pub mod energy_watch;
+
 use crate::components::*;
 use crate::particles::{single_table, CHUNK};
 use crate::plugin::Plugin;
 use crate::scenario::Scene;
 use crate::schedule::StepSet;
-use crate::solver::{Blowup, BlowupReason, BlowupReport, Clock, SolverParams};
+use crate::solver::{Blowup, BlowupReason, BlowupReport, Clock, SolverParams, StabilityContext};
+use energy_watch::{watch_energy, EnergyWatch};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -114,40 +117,61 @@ pub fn final_kick(
     };
     let (dt, g) = (solver.dt, solver.gravity);
     let max_v2 = (limit.0 / dt).powi(2);
-    let unstable = |v: DVec3, w: DVec3| !((v.length_squared() <= max_v2) & (w.length_squared() <= f64::MAX));
+    let unstable = |x: DVec3, v: DVec3, w: DVec3| !((v.length_squared() <= max_v2) & (w.length_squared() <= f64::MAX) & x.is_finite());
     let bad = (v.bypass_change_detection().par_chunks_mut(CHUNK), w.bypass_change_detection().par_chunks_mut(CHUNK))
         .into_par_iter()
         .enumerate()
         .filter_map(|(c, (vs, ws))| {
             let rows = c * CHUNK..c * CHUNK + vs.len();
             let loads = f[rows.clone()].iter().zip(&t[rows.clone()]);
+            let xs = &x[rows.clone()];
             let bodies = m[rows.clone()].iter().zip(&inertia[rows.clone()]).zip(&motion[rows]);
             // Reductions, not per-particle tests: NaN and ∞ propagate through the sum, the
             // largest speed is compared once. The suspect particle is searched only if needed.
             let (mut sum, mut peak) = (0.0f64, 0.0f64);
-            for (((v, w), (f, t)), ((m, i), motion)) in vs.iter_mut().zip(ws.iter_mut()).zip(loads).zip(bodies) {
+            for ((((v, w), (f, t)), ((m, i), motion)), x) in vs.iter_mut().zip(ws.iter_mut()).zip(loads).zip(bodies).zip(xs) {
                 if *motion == Motion::Free {
                     (v.0, w.0) = half_kick(v.0, w.0, f.0, t.0, m.0, i.0, g, 0.5 * dt);
                 }
-                // x is finite while v was at the previous step, so checking v and ω suffices.
+                // A non-finite position (from a non-finite velocity a step ago, or a bad
+                // start) propagates into the sum as well.
                 let v2 = v.0.length_squared();
-                sum += v2 + w.0.length_squared();
+                sum += v2 + w.0.length_squared() + x.0.x + x.0.y + x.0.z;
                 peak = peak.max(v2);
             }
-            let any = !(sum <= f64::MAX) || peak > max_v2;
-            let first = || (0..vs.len()).find(|&k| unstable(vs[k].0, ws[k].0));
+            let any = !sum.is_finite() || peak > max_v2;
+            let first = || (0..vs.len()).find(|&k| unstable(xs[k].0, vs[k].0, ws[k].0));
             if any { first().map(|k| c * CHUNK + k) } else { None }
         })
         .min();
     if let Some(k) = bad {
         let velocity = v.bypass_change_detection()[k].0;
-        let reason = if velocity.is_finite() && w.bypass_change_detection()[k].0.is_finite() {
+        let reason = if velocity.is_finite() && w.bypass_change_detection()[k].0.is_finite() && x[k].0.is_finite() {
             BlowupReason::TooFast { distance: velocity.length() * dt, radius: limit.0 }
         } else {
             BlowupReason::NonFinite
         };
-        blowup.0 = Some(BlowupReport { reason, particle: id[k].0, step: clock.step + 1, time: clock.time + dt, position: x[k].0, velocity });
+        blowup.0 = Some(BlowupReport { reason, particle: id[k].0, step: clock.step + 1, time: clock.time + dt, position: x[k].0, velocity, cause: String::new() });
     }
+}
+
+/// Steps between two samples of the energy watch (a sample costs about one contact pass).
+pub const ENERGY_WATCH_EVERY: u64 = 250;
+
+/// Energy beyond the budget that stops the run, as a fraction of the energy in play: above
+/// velocity Verlet's own error inside a contact (≈ 3 % at 20 % of the Rayleigh step).
+pub const ENERGY_WATCH_TOLERANCE: f64 = 0.05;
+
+/// The energy watch needs the input work: without the energy ledger, only scenes without
+/// loads, driven particles or moving walls can be watched.
+fn energy_watch_possible(scene: &Scene) -> bool {
+    let ledger = scene.scenario.outputs.iter().any(|o| {
+        matches!(o, crate::scenario::OutputSpec::Csv { series, .. } if series.iter().any(|s| matches!(s, crate::scenario::SeriesSpec::Energy)))
+    });
+    let loads = scene.spawns.iter().any(|b| b.load != DVec3::ZERO);
+    let driven = scene.spawns.iter().flat_map(|b| &b.particles).any(|p| p.motion == Motion::Driven);
+    let moving_walls = scene.walls.iter().any(|w| w.velocity != DVec3::ZERO);
+    ledger || !(loads || driven || moving_walls)
 }
 
 /// Advances simulated time by one step.
@@ -170,8 +194,16 @@ impl Plugin for IntegratePlugin {
         world.init_resource::<Blowup>();
         let r_min = scene.spawns.iter().flat_map(|b| &b.particles).map(|p| p.radius.0).fold(f64::INFINITY, f64::min);
         world.insert_resource(StepDistanceLimit(r_min));
+        let (limit, which) = scene.binding_limit();
+        world.insert_resource(StabilityContext { limit, which, damping: scene.scenario.solver.damping });
         schedule.add_systems(kick_and_drift.in_set(StepSet::IntegrateFirst));
-        schedule.add_systems((final_kick, advance_clock).chain().in_set(StepSet::IntegrateFinal));
+        if energy_watch_possible(scene) {
+            world.insert_resource(EnergyWatch::new(ENERGY_WATCH_EVERY, ENERGY_WATCH_TOLERANCE));
+            let due = |clock: Res<Clock>, watch: Res<EnergyWatch>| clock.step % watch.every == 0;
+            schedule.add_systems((final_kick, watch_energy.run_if(due), advance_clock).chain().in_set(StepSet::IntegrateFinal));
+        } else {
+            schedule.add_systems((final_kick, advance_clock).chain().in_set(StepSet::IntegrateFinal));
+        }
         Ok(())
     }
 }

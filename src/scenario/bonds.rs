@@ -1,6 +1,6 @@
 //! Resolving bond types and auto-bonding rules, and the stiffness bound on the time step.
 
-use super::load::Source;
+use super::load::{At, Source};
 use super::{AutoBondSpec, BondRadius, BondTypeSpec, ScenarioError};
 use crate::bond::{Bond, BondParams, BondTypes, Section, Strength};
 use crate::material::MaterialTable;
@@ -30,9 +30,9 @@ pub struct ResolvedBondTypes {
 
 impl ResolvedBondTypes {
     /// Index of a bond type, or a located error.
-    pub fn index(&self, name: &str, src: &Source) -> Result<u16, ScenarioError> {
+    pub fn index(&self, name: &str, src: &Source, at: &[At]) -> Result<u16, ScenarioError> {
         self.types.names.iter().position(|n| n == name).map(|i| i as u16).ok_or_else(|| {
-            src.error_at(&format!("\"{name}\""), format!("the bond type \"{name}\" is not defined"))
+            src.error_in(at, format!("the bond type \"{name}\" is not defined"))
                 .with_hint(format!("defined bond types: {:?}", self.types.names))
         })
     }
@@ -59,7 +59,7 @@ pub fn resolve_bond_types(specs: &[BondTypeSpec], src: &Source) -> Result<Resolv
     let mut out = ResolvedBondTypes::default();
     for (k, spec) in specs.iter().enumerate() {
         if specs[..k].iter().any(|o| o.name == spec.name) {
-            return Err(src.error_at(&format!("\"{}\"", spec.name), format!("the bond type \"{}\" is defined twice", spec.name)));
+            return Err(src.error_in(&[At::Field("bond_types"), At::Item(k), At::Field("name")], format!("the bond type \"{}\" is defined twice", spec.name)));
         }
         out.types.names.push(spec.name.clone());
         out.types.params.push(BondParams {
@@ -80,18 +80,19 @@ pub fn resolve_auto_bonds(
     types: &ResolvedBondTypes,
     src: &Source,
 ) -> Result<Vec<AutoBond>, ScenarioError> {
-    let material = |name: &str| {
+    let material = |name: &str, k: usize| {
         materials.materials.iter().position(|m| m.name == name).map(|i| i as u16).ok_or_else(|| {
-            src.error_at(&format!("\"{name}\""), format!("an auto-bonding rule uses the material \"{name}\", which is not defined"))
+            src.error_in(&[At::Field("auto_bonds"), At::Item(k), At::Field("between")], format!("an auto-bonding rule uses the material \"{name}\", which is not defined"))
         })
     };
     specs
         .iter()
-        .map(|s| {
+        .enumerate()
+        .map(|(k, s)| {
             Ok(AutoBond {
-                materials: (material(&s.between.0)?, material(&s.between.1)?),
+                materials: (material(&s.between.0, k)?, material(&s.between.1, k)?),
                 contact_radius: s.contact_radius,
-                kind: types.index(&s.bond, src)?,
+                kind: types.index(&s.bond, src, &[At::Field("auto_bonds"), At::Item(k), At::Field("bond")])?,
                 at: s.at,
             })
         })

@@ -38,12 +38,19 @@ impl ScenarioError {
     }
 }
 
-impl fmt::Display for ScenarioError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+impl ScenarioError {
+    /// The same message shown as a warning (the scene still runs).
+    pub fn as_warning(&self) -> String {
+        let mut out = String::new();
+        self.render(&mut out, "warning").expect("writing to a String");
+        out
+    }
+
+    fn render(&self, f: &mut impl fmt::Write, label: &str) -> fmt::Result {
         if self.line == 0 {
-            write!(f, "{}: error: {}", self.file, self.message)?;
+            write!(f, "{}: {label}: {}", self.file, self.message)?;
         } else {
-            write!(f, "{}:{}:{}: error: {}", self.file, self.line, self.col, self.message)?;
+            write!(f, "{}:{}:{}: {label}: {}", self.file, self.line, self.col, self.message)?;
         }
         if let Some(text) = &self.source_line {
             let gutter = format!("{}", self.line);
@@ -54,6 +61,12 @@ impl fmt::Display for ScenarioError {
             write!(f, "\n  = hint: {hint}")?;
         }
         Ok(())
+    }
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.render(f, "error")
     }
 }
 

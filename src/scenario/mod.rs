@@ -6,12 +6,13 @@
 //! examples of every field.
 
 pub mod bonds;
+mod checks;
 mod error;
 mod load;
 mod scene;
 
 pub use error::ScenarioError;
-pub use load::{load_file, parse_str};
+pub use load::{load_file, parse_str, At};
 pub use scene::{Scene, SpawnBatch};
 
 use crate::contact::NormalForceClip;
@@ -58,7 +59,7 @@ pub struct Solver {
     #[serde(deserialize_with = "positive")]
     pub duration: f64,
     /// Gravity vector, m/s² (tilt it to model a slope).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "finite")]
     pub gravity: DVec3,
     /// Worker threads; 0 = all cores.
     #[serde(default)]
@@ -76,6 +77,14 @@ pub struct Solver {
     /// Normal force clipping (default: unclipped, as EDEM).
     #[serde(default)]
     pub normal_force: NormalForceClip,
+    /// Largest number of particles the scene may create (checked before anything is
+    /// allocated; default 50 million).
+    #[serde(default = "default_max_particles")]
+    pub max_particles: u64,
+}
+
+fn default_max_particles() -> u64 {
+    checks::DEFAULT_MAX_PARTICLES
 }
 
 /// How the time step is chosen.
@@ -133,14 +142,14 @@ pub struct GeneratorSpec {
     /// Material name.
     pub material: String,
     /// Initial velocity, m/s.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "finite")]
     pub velocity: DVec3,
     /// `Free` (default), `Fixed` (never moves) or `Driven` (moves at `velocity` whatever
     /// the forces).
     #[serde(default)]
     pub motion: crate::components::Motion,
     /// Constant external force on each particle, N.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "finite")]
     pub load: DVec3,
     /// Simulated time at which the particles appear, s.
     #[serde(default, deserialize_with = "non_negative")]
@@ -159,8 +168,10 @@ pub enum Layout {
         #[serde(deserialize_with = "positive")]
         radius: f64,
         /// Centre of the first sphere, m.
+        #[serde(deserialize_with = "finite")]
         origin: DVec3,
         /// Centre spacing along x, y, z, m.
+        #[serde(deserialize_with = "finite")]
         spacing: DVec3,
         /// Number of spheres along x, y, z.
         count: (u32, u32, u32),
@@ -176,8 +187,10 @@ pub enum Layout {
         /// Number of spheres.
         count: u32,
         /// Box corner with the smallest coordinates, m.
+        #[serde(deserialize_with = "finite")]
         min: DVec3,
         /// Box corner with the largest coordinates, m.
+        #[serde(deserialize_with = "finite")]
         max: DVec3,
         /// Random seed.
         #[serde(default)]
@@ -188,6 +201,7 @@ pub enum Layout {
     /// A cable: spheres along a polyline, bonded to their neighbours.
     Cable {
         /// Polyline vertices, m (at least two).
+        #[serde(deserialize_with = "finite_list")]
         points: Vec<DVec3>,
         /// Sphere radius, m.
         #[serde(deserialize_with = "positive")]
@@ -203,8 +217,10 @@ pub enum Layout {
     /// cable passes through the ring; once the bonds break it slides through).
     Ring {
         /// Centre of the circle, m.
+        #[serde(deserialize_with = "finite")]
         center: DVec3,
         /// Normal of the circle's plane (the cable direction).
+        #[serde(deserialize_with = "finite")]
         axis: DVec3,
         /// Radius of the circle through the sphere centres, m.
         #[serde(deserialize_with = "positive")]
@@ -219,12 +235,16 @@ pub enum Layout {
     /// vectors of the net's plane) across `extent`; wires share the sphere where they cross.
     Net {
         /// Corner of the net, m.
+        #[serde(deserialize_with = "finite")]
         origin: DVec3,
         /// First wire direction.
+        #[serde(deserialize_with = "finite")]
         u: DVec3,
         /// Second wire direction.
+        #[serde(deserialize_with = "finite")]
         v: DVec3,
         /// Size along u and v, m.
+        #[serde(deserialize_with = "finite_pair")]
         extent: (f64, f64),
         /// Distance between parallel wires, m (a whole multiple of the spacing).
         #[serde(deserialize_with = "positive")]
@@ -311,15 +331,16 @@ pub struct AutoBondSpec {
 #[serde(deny_unknown_fields)]
 pub struct ListedParticle {
     /// Centre, m.
+    #[serde(deserialize_with = "finite")]
     pub position: DVec3,
     /// Radius, m.
     #[serde(deserialize_with = "positive")]
     pub radius: f64,
     /// Initial velocity, m/s (added to the generator's).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "finite")]
     pub velocity: DVec3,
     /// Initial angular velocity, rad/s.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "finite")]
     pub angular_velocity: DVec3,
 }
 
@@ -333,7 +354,7 @@ pub struct WallSpec {
     /// Material name.
     pub material: String,
     /// Prescribed translational velocity, m/s.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "finite")]
     pub velocity: DVec3,
     /// Geometry.
     pub shape: WallShapeSpec,
@@ -346,22 +367,28 @@ pub enum WallShapeSpec {
     /// Infinite plane; particles live on the side the normal points to.
     Plane {
         /// A point on the plane, m.
+        #[serde(deserialize_with = "finite")]
         point: DVec3,
         /// Normal pointing into the particle side.
+        #[serde(deserialize_with = "finite")]
         normal: DVec3,
     },
     /// Finite rectangle (two-sided): corner `origin`, edges `u` and `v`.
     Rectangle {
         /// One corner, m.
+        #[serde(deserialize_with = "finite")]
         origin: DVec3,
         /// First edge vector, m.
+        #[serde(deserialize_with = "finite")]
         u: DVec3,
         /// Second edge vector, m (perpendicular to `u`).
+        #[serde(deserialize_with = "finite")]
         v: DVec3,
     },
     /// Triangle mesh given inline.
     Mesh {
         /// Vertex positions, m.
+        #[serde(deserialize_with = "finite_list")]
         vertices: Vec<DVec3>,
         /// Vertex index triples.
         triangles: Vec<(u32, u32, u32)>,
@@ -374,7 +401,7 @@ pub enum WallShapeSpec {
         #[serde(default = "one", deserialize_with = "positive")]
         scale: f64,
         /// Offset added after scaling, m.
-        #[serde(default)]
+        #[serde(default, deserialize_with = "finite")]
         offset: DVec3,
     },
 }
@@ -451,8 +478,10 @@ pub enum SeriesSpec {
         /// Group name.
         group: String,
         /// Box corner, m.
+        #[serde(deserialize_with = "finite")]
         min: DVec3,
         /// Box corner, m.
+        #[serde(deserialize_with = "finite")]
         max: DVec3,
         /// Speed below which a particle is at rest, m/s (default 0.1).
         #[serde(default = "rest_speed", deserialize_with = "positive")]
@@ -464,6 +493,7 @@ pub enum SeriesSpec {
         /// Group name.
         group: String,
         /// Direction of travel.
+        #[serde(deserialize_with = "finite")]
         direction: DVec3,
     },
     /// The flow arriving at a structure, in a box just upstream of it: mean speed and layer
@@ -472,8 +502,10 @@ pub enum SeriesSpec {
         /// Group name.
         group: String,
         /// Box corner, m.
+        #[serde(deserialize_with = "finite")]
         min: DVec3,
         /// Box corner, m.
+        #[serde(deserialize_with = "finite")]
         max: DVec3,
     },
     /// Largest bond tension of a cable, the force at each of its anchors and the
@@ -482,7 +514,7 @@ pub enum SeriesSpec {
         /// Group name.
         group: String,
         /// Direction of the reported deflection.
-        #[serde(default)]
+        #[serde(default, deserialize_with = "finite_opt")]
         direction: Option<DVec3>,
     },
     /// The energy ledger of the whole scene: kinetic, potential, elastic (contacts, bonds),
@@ -504,6 +536,7 @@ pub enum SeriesSpec {
         /// Groups and walls receiving it.
         on: Vec<String>,
         /// Normal of the structure, pointing along the flow into it.
+        #[serde(deserialize_with = "finite")]
         normal: DVec3,
         /// Cell size for the loaded area, m.
         #[serde(default, deserialize_with = "positive_opt")]
@@ -517,6 +550,40 @@ fn rest_speed() -> f64 {
 
 fn one() -> f64 {
     1.0
+}
+
+/// A vector with finite components (NaN and ±inf are refused where they are written).
+fn finite<'de, D: Deserializer<'de>>(d: D) -> Result<DVec3, D::Error> {
+    let v = DVec3::deserialize(d)?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(serde::de::Error::custom(format!("expected a vector of finite numbers, found ({}, {}, {})", v.x, v.y, v.z)))
+    }
+}
+
+fn finite_opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<DVec3>, D::Error> {
+    finite(d).map(Some)
+}
+
+fn finite_list<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<DVec3>, D::Error> {
+    let list = Vec::<DVec3>::deserialize(d)?;
+    match list.iter().position(|v| !v.is_finite()) {
+        None => Ok(list),
+        Some(k) => {
+            let v = list[k];
+            Err(serde::de::Error::custom(format!("entry {} of the list is not finite: ({}, {}, {})", k + 1, v.x, v.y, v.z)))
+        }
+    }
+}
+
+fn finite_pair<'de, D: Deserializer<'de>>(d: D) -> Result<(f64, f64), D::Error> {
+    let (a, b) = <(f64, f64)>::deserialize(d)?;
+    if a.is_finite() && b.is_finite() {
+        Ok((a, b))
+    } else {
+        Err(serde::de::Error::custom(format!("expected two finite numbers, found ({a}, {b})")))
+    }
 }
 
 fn positive<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {

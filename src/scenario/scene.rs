@@ -2,7 +2,7 @@
 //! particles, STL files to meshes, and the time step checked against its limit.
 
 use super::bonds::{auto_bond_pairs, bond_time_step, resolve_auto_bonds, resolve_bond_types, AutoBond, ResolvedBondTypes};
-use super::load::Source;
+use super::load::{At, Source};
 use super::{Layout, MaterialSpec, Scenario, ScenarioError, TimeStep, WallShapeSpec};
 use crate::bond::Bond;
 use crate::components::{AngularVelocity, GroupIndex, ParticleBundle, ParticleId, Velocity};
@@ -56,7 +56,12 @@ pub struct Scene {
     pub auto_bonds: Vec<AutoBond>,
     /// Bond stiffness bound on the step and the particle that sets it, s (∞ without bonds).
     pub bond_dt: (f64, u32),
+    /// Located warnings: the scene runs, but a setting is unwise (printed by `check` and `run`).
+    pub warnings: Vec<ScenarioError>,
 }
+
+/// Above this fraction of the binding stability limit, `check` and `run` warn.
+pub const MAX_ADVISED_FRACTION: f64 = 0.4;
 
 impl Scene {
     /// Reads, parses and resolves a scenario file.
@@ -69,17 +74,19 @@ impl Scene {
     /// Parses and resolves scenario text (`file` names it in errors; relative asset paths
     /// are taken from `base`).
     pub fn from_str(file: &str, text: &str, base: &Path) -> Result<Scene, ScenarioError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let scenario = super::parse_str(file, text)?;
         Scene::resolve(scenario, &Source { file: file.to_owned(), text: text.to_owned() }, base)
     }
 
     /// Resolves a parsed scenario.
     pub fn resolve(scenario: Scenario, src: &Source, base: &Path) -> Result<Scene, ScenarioError> {
+        super::checks::check_names(&scenario, src)?;
         let materials = resolve_materials(&scenario.materials, src)?;
         let index_of = |name: &str| materials.materials.iter().position(|m| m.name == name).map(|i| i as u16);
-        let need = |name: &str, what: &str| {
+        let need = |name: &str, what: &str, at: &[At]| {
             index_of(name).ok_or_else(|| {
-                src.error_at(&format!("\"{name}\""), format!("{what} uses the material \"{name}\", which is not defined"))
+                src.error_in(at, format!("{what} uses the material \"{name}\", which is not defined"))
                     .with_hint(format!(
                         "defined materials: {}",
                         materials.materials.iter().map(|m| format!("\"{}\"", m.name)).collect::<Vec<_>>().join(", ")
@@ -93,8 +100,14 @@ impl Scene {
         let mut particle_materials = Vec::new();
         let mut rayleigh_dt = f64::INFINITY;
         let bond_types = resolve_bond_types(&scenario.bond_types, src)?;
-        for generator in &scenario.generators {
-            let material = need(&generator.material, "a generator")?;
+        let mut planned = 0u64;
+        for (g, generator) in scenario.generators.iter().enumerate() {
+            let here = |field: &'static str| [At::Field("generators"), At::Item(g), At::Field(field)];
+            let in_layout = |field: &'static str| [At::Field("generators"), At::Item(g), At::Field("layout"), At::Field(field)];
+            let material = need(&generator.material, "a generator", &here("material"))?;
+            let count = super::checks::planned_particles(&generator.layout);
+            super::checks::check_particle_budget(planned, count, scenario.solver.max_particles, src, &here("layout"))?;
+            planned = planned.saturating_add(count);
             let m = &materials.materials[material as usize];
             let mut pairs: Vec<(u32, u32)> = Vec::new();
             let mut bond_kind = 0;
@@ -103,10 +116,10 @@ impl Scene {
                 Layout::Lattice { radius, origin, spacing, count } => generators::lattice(*radius, *origin, *spacing, *count),
                 Layout::RandomBox { radius_min, radius_max, count, min, max, seed } => {
                     if radius_min > radius_max || (*max - *min).min_element() < 2.0 * radius_max {
-                        return Err(src.error_at("RandomBox", "RandomBox needs radius_min ≤ radius_max and a box wider than 2 radius_max"));
+                        return Err(src.error_in(&here("layout"), "RandomBox needs radius_min ≤ radius_max and a box wider than 2 radius_max"));
                     }
                     generators::random_box(*radius_min, *radius_max, *count, *min, *max, *seed)
-                        .map_err(|e| src.error_at("RandomBox", e))?
+                        .map_err(|e| src.error_in(&here("layout"), e))?
                 }
                 Layout::List(list) => list
                     .iter()
@@ -114,21 +127,21 @@ impl Scene {
                     .collect(),
                 Layout::Cable { points, radius, spacing, bond } => {
                     if points.len() < 2 {
-                        return Err(src.error_at("Cable", "a cable needs at least two points"));
+                        return Err(src.error_in(&in_layout("points"), "a cable needs at least two points"));
                     }
                     if let Some(k) = points.windows(2).position(|w| w[0].distance(w[1]) < *radius) {
                         return Err(src
-                            .error_at("Cable", format!("cable segment {} is shorter than the sphere radius: its spheres would overlap", k + 1))
+                            .error_in(&in_layout("points"), format!("cable segment {} is shorter than the sphere radius: its spheres would overlap", k + 1))
                             .with_hint("remove repeated points from the polyline"));
                     }
-                    bond_kind = bond_types.index(bond, src)?;
+                    bond_kind = bond_types.index(bond, src, &in_layout("bond"))?;
                     let placed;
                     (placed, pairs) = generators::cable(points, *radius, spacing.unwrap_or(2.0 * radius));
                     placed
                 }
                 Layout::Ring { center, axis, ring_radius, radius, count } => {
                     if axis.length() == 0.0 {
-                        return Err(src.error_at("axis", "the ring axis must not be zero"));
+                        return Err(src.error_in(&in_layout("axis"), "the ring axis must not be zero"));
                     }
                     generators::ring(*center, *axis, *ring_radius, *radius, *count)
                 }
@@ -137,16 +150,16 @@ impl Scene {
                     let ratio = opening / spacing;
                     if (ratio - ratio.round()).abs() > 1e-6 || ratio.round() < 1.0 {
                         return Err(src
-                            .error_at("opening", format!("the net opening {opening} m is not a whole multiple of the sphere spacing {spacing} m"))
+                            .error_in(&in_layout("opening"), format!("the net opening {opening} m is not a whole multiple of the sphere spacing {spacing} m"))
                             .with_hint("choose the opening as n × spacing (spacing defaults to 2 radius)"));
                     }
                     if !(extent.0 >= spacing && extent.1 >= spacing) {
-                        return Err(src.error_at("extent", format!("the net extent {extent:?} must be at least one sphere spacing ({spacing} m) along u and v")));
+                        return Err(src.error_in(&in_layout("extent"), format!("the net extent {extent:?} must be at least one sphere spacing ({spacing} m) along u and v")));
                     }
                     if u.length() == 0.0 || v.length() == 0.0 || u.cross(*v).length() == 0.0 {
-                        return Err(src.error_at("Net", "the net directions u and v must be non-zero and not parallel"));
+                        return Err(src.error_in(&in_layout("u"), "the net directions u and v must be non-zero and not parallel"));
                     }
-                    bond_kind = bond_types.index(bond, src)?;
+                    bond_kind = bond_types.index(bond, src, &in_layout("bond"))?;
                     let top = top_width.unwrap_or(extent.0);
                     let (placed, bonds, edges) = generators::net(*origin, u.normalize(), v.normalize(), *extent, top, *opening, spacing, *radius);
                     pairs = bonds;
@@ -159,7 +172,7 @@ impl Scene {
                 Some(name) => {
                     if groups.contains(name) {
                         return Err(src
-                            .error_at(&format!("\"{name}\""), format!("the generator name \"{name}\" is used twice (first here): diagnostics could not tell the two apart"))
+                            .error_in(&here("name"), format!("the generator name \"{name}\" is used twice: diagnostics could not tell the two apart"))
                             .with_hint("give each generator its own name, or leave the name out"));
                     }
                     groups.push(name.clone());
@@ -229,9 +242,9 @@ impl Scene {
         let mut walls = Vec::new();
         let mut wall_materials = Vec::new();
         for (w, spec) in scenario.walls.iter().enumerate() {
-            let material = need(&spec.material, "a wall")?;
+            let material = need(&spec.material, "a wall", &[At::Field("walls"), At::Item(w), At::Field("material")])?;
             wall_materials.push(material);
-            let shape = resolve_shape(&spec.shape, src, base)?;
+            let shape = resolve_shape(&spec.shape, src, base, w)?;
             walls.push(Wall {
                 name: spec.name.clone().unwrap_or_else(|| format!("wall{w}")),
                 material,
@@ -243,9 +256,10 @@ impl Scene {
         // Interactions: every pair that can touch must be given.
         let n = materials.materials.len();
         let mut props: Vec<Option<InteractionProps>> = vec![None; n * n];
-        for spec in &scenario.interactions {
-            let a = need(&spec.between.0, "an interaction")? as usize;
-            let b = need(&spec.between.1, "an interaction")? as usize;
+        for (k, spec) in scenario.interactions.iter().enumerate() {
+            let at = [At::Field("interactions"), At::Item(k), At::Field("between")];
+            let a = need(&spec.between.0, "an interaction", &at)? as usize;
+            let b = need(&spec.between.1, "an interaction", &at)? as usize;
             let p = InteractionProps { friction: spec.friction, rolling_friction: spec.rolling_friction, restitution: spec.restitution };
             props[a * n + b] = Some(p);
             props[b * n + a] = Some(p);
@@ -264,7 +278,7 @@ impl Scene {
                 if props[a as usize * n + b as usize].is_none() {
                     let (na, nb) = (&materials.materials[a as usize].name, &materials.materials[b as usize].name);
                     return Err(src
-                        .error_at("interactions", format!("no interaction is given between \"{na}\" and \"{nb}\", which can touch"))
+                        .error_in(&[At::Field("interactions")], format!("no interaction is given between \"{na}\" and \"{nb}\", which can touch"))
                         .with_hint(format!("add (between: (\"{na}\", \"{nb}\"), friction: 0.5, restitution: 0.5) to interactions")));
                 }
             }
@@ -278,7 +292,7 @@ impl Scene {
             TimeStep::Fixed(dt) => dt,
             TimeStep::RayleighFraction(f) if rayleigh_dt.is_finite() => f * rayleigh_dt,
             TimeStep::RayleighFraction(_) => {
-                return Err(src.error_at("RayleighFraction", "RayleighFraction needs particles to define the Rayleigh step")
+                return Err(src.error_in(&[At::Field("solver"), At::Field("dt")], "RayleighFraction needs particles to define the Rayleigh step")
                     .with_hint("give the step as Fixed(seconds)"));
             }
         };
@@ -287,18 +301,35 @@ impl Scene {
         if dt > limit && !solver.allow_unstable_dt {
             let set_by = particle.map(|p| format!(" (set by particle {p})")).unwrap_or_default();
             return Err(src
-                .error_at("dt", format!("the time step {dt:.4e} s is above the {which} limit {limit:.4e} s{set_by}: the run would be unstable"))
+                .error_in(&[At::Field("solver"), At::Field("dt")], format!("the time step {dt:.4e} s is above the {which} limit {limit:.4e} s{set_by}: the run would be unstable"))
                 .with_hint(format!(
                     "use dt: Fixed({:.2e}) (20 % of the limit) or smaller; set allow_unstable_dt: true only to test instability",
                     0.2 * limit
                 )));
+        }
+        let mut warnings = Vec::new();
+        let dt_at = [At::Field("solver"), At::Field("dt")];
+        if dt > MAX_ADVISED_FRACTION * limit && dt <= limit {
+            warnings.push(src.error_in(&dt_at, format!(
+                "the time step is {:.0} % of the {which} limit: above {:.0} % contacts are resolved in few steps and energy errors grow",
+                100.0 * dt / limit, 100.0 * MAX_ADVISED_FRACTION
+            )).with_hint("EDEM's guidance is 10–40 % of the Rayleigh step"));
+        }
+        // The damped velocity is multiplied by (1 − c Δt) per step: at c Δt ≥ 1 it reverses.
+        let c_dt = solver.damping * dt;
+        if c_dt >= 1.0 && !solver.allow_unstable_dt {
+            return Err(src
+                .error_in(&[At::Field("solver"), At::Field("damping")], format!(
+                    "global damping c Δt = {c_dt:.3} ≥ 1: each step would reverse the particles' velocities instead of damping them"
+                ))
+                .with_hint(format!("use damping below {:.3e} 1/s (0.1 / Δt) for quasi-static settling", 0.1 / dt)));
         }
         let r_min = batches.iter().flat_map(|b| &b.particles).map(|p| p.radius.0).fold(f64::INFINITY, f64::min);
         let skin = solver.skin.unwrap_or(if r_min.is_finite() { 0.4 * r_min } else { 0.01 });
 
         #[cfg(not(feature = "record"))]
         if scenario.outputs.iter().any(|o| matches!(o, super::OutputSpec::Rrd { .. })) {
-            return Err(src.error_at("Rrd", "this flexdem was built without the `record` feature, so it cannot write .rrd files")
+            return Err(src.error_in(&[At::Field("outputs")], "this flexdem was built without the `record` feature, so it cannot write .rrd files")
                 .with_hint("build with the default features (cargo build --release)"));
         }
         check_output_names(&scenario.outputs, &groups, &walls, src)?;
@@ -317,6 +348,7 @@ impl Scene {
             bond_types,
             auto_bonds,
             bond_dt,
+            warnings,
         })
     }
 
@@ -363,60 +395,63 @@ fn bond_limit(batches: &[SpawnBatch], auto_bonds: &[AutoBond], types: &ResolvedB
 /// Every group or wall a diagnostic names must exist; plots need the series.
 fn check_output_names(outputs: &[super::OutputSpec], groups: &[String], walls: &[Wall], src: &Source) -> Result<(), ScenarioError> {
     use super::{OutputSpec, SeriesSpec};
+    let output_at = |o: usize| [At::Field("outputs"), At::Item(o)];
     let quoted = |names: &mut dyn Iterator<Item = &String>| names.map(|n| format!("\"{n}\"")).collect::<Vec<_>>().join(", ");
-    let group = |name: &String| -> Result<(), ScenarioError> {
+    let group = |name: &String, at: &[At]| -> Result<(), ScenarioError> {
         if groups.contains(name) {
             return Ok(());
         }
         Err(src
-            .error_at(&format!("\"{name}\""), format!("a diagnostic names the group \"{name}\", but no generator has that name"))
+            .error_in(at, format!("a diagnostic names the group \"{name}\", but no generator has that name"))
             .with_hint(format!("named generators: {}", quoted(&mut groups.iter().skip(1)))))
     };
-    let structure = |name: &String| -> Result<(), ScenarioError> {
+    let structure = |name: &String, at: &[At]| -> Result<(), ScenarioError> {
         if groups.contains(name) || walls.iter().any(|w| &w.name == name) {
             return Ok(());
         }
         Err(src
-            .error_at(&format!("\"{name}\""), format!("a diagnostic names the structure \"{name}\", which is neither a generator nor a wall"))
+            .error_in(at, format!("a diagnostic names the structure \"{name}\", which is neither a generator nor a wall"))
             .with_hint(format!("generators: {}; walls: {}", quoted(&mut groups.iter().skip(1)), quoted(&mut walls.iter().map(|w| &w.name)))))
     };
     let mut has_csv = false;
-    for output in outputs {
+    for (o, output) in outputs.iter().enumerate() {
         let OutputSpec::Csv { span, series, .. } = output else { continue };
         has_csv = true;
         if let Some((a, b)) = span {
-            group(a)?;
-            group(b)?;
+            let at = [At::Field("outputs"), At::Item(o), At::Field("span")];
+            group(a, &at)?;
+            group(b, &at)?;
         }
-        for spec in series {
+        for (s, spec) in series.iter().enumerate() {
+            let field = |f: &'static str| [At::Field("outputs"), At::Item(o), At::Field("series"), At::Item(s), At::Field(f)];
             match spec {
                 SeriesSpec::Kinetic { group: g, impact } => {
-                    group(g)?;
-                    impact.iter().try_for_each(structure)?;
+                    group(g, &field("group"))?;
+                    impact.iter().try_for_each(|n| structure(n, &field("impact")))?;
                 }
                 SeriesSpec::Energy => {}
                 SeriesSpec::Front { group: g, direction } => {
-                    group(g)?;
+                    group(g, &field("group"))?;
                     if *direction == DVec3::ZERO {
-                        return Err(src.error_at("direction", "the direction of a Front diagnostic must not be zero"));
+                        return Err(src.error_in(&field("direction"), "the direction of a Front diagnostic must not be zero"));
                     }
                 }
                 SeriesSpec::Cable { direction: Some(d), .. } if *d == DVec3::ZERO => {
-                    return Err(src.error_at("direction", "the direction of a Cable diagnostic must not be zero"));
+                    return Err(src.error_in(&field("direction"), "the direction of a Cable diagnostic must not be zero"));
                 }
-                SeriesSpec::DeadZone { group: g, .. } | SeriesSpec::Approach { group: g, .. } | SeriesSpec::Cable { group: g, .. } | SeriesSpec::Mesh { group: g } => group(g)?,
+                SeriesSpec::DeadZone { group: g, .. } | SeriesSpec::Approach { group: g, .. } | SeriesSpec::Cable { group: g, .. } | SeriesSpec::Mesh { group: g } => group(g, &field("group"))?,
                 SeriesSpec::Force { group: g, on, normal, .. } => {
-                    group(g)?;
-                    on.iter().try_for_each(structure)?;
+                    group(g, &field("group"))?;
+                    on.iter().try_for_each(|n| structure(n, &field("on")))?;
                     if *normal == DVec3::ZERO {
-                        return Err(src.error_at("normal", "the normal of a Force diagnostic must not be zero"));
+                        return Err(src.error_in(&field("normal"), "the normal of a Force diagnostic must not be zero"));
                     }
                 }
             }
         }
     }
-    if !has_csv && outputs.iter().any(|o| matches!(o, OutputSpec::Plots { .. })) {
-        return Err(src.error_at("Plots", "Plots draws the series of a Csv output, and there is none").with_hint("add Csv(file: \"series.csv\", interval: 0.01)"));
+    if let Some(o) = outputs.iter().position(|o| matches!(o, OutputSpec::Plots { .. })).filter(|_| !has_csv) {
+        return Err(src.error_in(&output_at(o), "Plots draws the series of a Csv output, and there is none").with_hint("add Csv(file: \"series.csv\", interval: 0.01)"));
     }
     Ok(())
 }
@@ -424,38 +459,39 @@ fn check_output_names(outputs: &[super::OutputSpec], groups: &[String], walls: &
 fn resolve_materials(specs: &[MaterialSpec], src: &Source) -> Result<MaterialTable, ScenarioError> {
     let mut materials = Vec::new();
     for (i, m) in specs.iter().enumerate() {
-        let at = format!("\"{}\"", m.name);
+        let at = |field: &'static str| [At::Field("materials"), At::Item(i), At::Field(field)];
         if specs[..i].iter().any(|o| o.name == m.name) {
-            return Err(src.error_at(&at, format!("the material \"{}\" is defined twice", m.name)));
+            return Err(src.error_in(&at("name"), format!("the material \"{}\" is defined twice", m.name)));
         }
         if m.youngs_modulus.is_some() == m.shear_modulus.is_some() {
             return Err(src
-                .error_at(&at, format!("the material \"{}\" needs exactly one of youngs_modulus and shear_modulus", m.name))
+                .error_in(&at("name"), format!("the material \"{}\" needs exactly one of youngs_modulus and shear_modulus", m.name))
                 .with_hint("G = E / (2 (1 + ν)) is derived from the other"));
         }
         if !(m.poisson > -1.0 && m.poisson < 0.5) {
-            return Err(src.error_at(&at, format!("the Poisson ratio of \"{}\" is {}, expected −1 < ν < 0.5", m.name, m.poisson)));
+            return Err(src.error_in(&at("poisson"), format!("the Poisson ratio of \"{}\" is {}, expected −1 < ν < 0.5", m.name, m.poisson)));
         }
         materials.push(Material::new(&m.name, m.density, m.youngs_modulus, m.shear_modulus, m.poisson));
     }
     Ok(MaterialTable { materials })
 }
 
-fn resolve_shape(spec: &WallShapeSpec, src: &Source, base: &Path) -> Result<WallShape, ScenarioError> {
+fn resolve_shape(spec: &WallShapeSpec, src: &Source, base: &Path, w: usize) -> Result<WallShape, ScenarioError> {
+    let at = |field: &'static str| [At::Field("walls"), At::Item(w), At::Field("shape"), At::Field(field)];
     Ok(match spec {
         WallShapeSpec::Plane { point, normal } => {
             if normal.length() == 0.0 {
-                return Err(src.error_at("normal", "a plane normal must not be zero"));
+                return Err(src.error_in(&at("normal"), "a plane normal must not be zero"));
             }
             WallShape::Plane { point: *point, normal: normal.normalize() }
         }
         WallShapeSpec::Rectangle { origin, u, v } => {
             if u.cross(*v).length() == 0.0 {
-                return Err(src.error_at("Rectangle", "the rectangle edges u and v must not be parallel or zero"));
+                return Err(src.error_in(&at("u"), "the rectangle edges u and v must not be parallel or zero"));
             }
             if u.dot(*v).abs() > 1e-9 * u.length() * v.length() {
                 return Err(src
-                    .error_at("Rectangle", "the rectangle edges u and v must be perpendicular")
+                    .error_in(&at("v"), "the rectangle edges u and v must be perpendicular")
                     .with_hint("for a parallelogram use a Mesh of two triangles"));
             }
             WallShape::Rectangle { origin: *origin, u: *u, v: *v }
@@ -465,14 +501,14 @@ fn resolve_shape(spec: &WallShapeSpec, src: &Source, base: &Path) -> Result<Wall
                 .iter()
                 .map(|&(a, b, c)| Some([*vertices.get(a as usize)?, *vertices.get(b as usize)?, *vertices.get(c as usize)?]))
                 .collect();
-            let soup = soup.ok_or_else(|| src.error_at("triangles", format!("a triangle refers to a vertex beyond the {} given", vertices.len())))?;
+            let soup = soup.ok_or_else(|| src.error_in(&at("triangles"), format!("a triangle refers to a vertex beyond the {} given", vertices.len())))?;
             WallShape::Mesh(Arc::new(TriMesh::weld(&soup)))
         }
         WallShapeSpec::Stl { file, scale, offset } => {
             let path = base.join(file);
             let bytes = std::fs::read(&path)
-                .map_err(|e| src.error_at(&format!("\"{file}\""), format!("cannot read the STL file {}: {e}", path.display())))?;
-            let mut mesh = crate::wall::parse_stl(&bytes).map_err(|e| src.error_at(&format!("\"{file}\""), format!("{}: {e}", path.display())))?;
+                .map_err(|e| src.error_in(&at("file"), format!("cannot read the STL file {}: {e}", path.display())))?;
+            let mut mesh = crate::wall::parse_stl(&bytes).map_err(|e| src.error_in(&at("file"), format!("{}: {e}", path.display())))?;
             for v in &mut mesh.vertices {
                 *v = *v * *scale + *offset;
             }

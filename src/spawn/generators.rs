@@ -25,7 +25,7 @@ impl Placed {
 
 /// Simple cubic lattice, x fastest.
 pub fn lattice(radius: f64, origin: DVec3, spacing: DVec3, count: (u32, u32, u32)) -> Vec<Placed> {
-    let mut out = Vec::with_capacity((count.0 * count.1 * count.2) as usize);
+    let mut out = Vec::with_capacity(count.0 as usize * count.1 as usize * count.2 as usize);
     for k in 0..count.2 {
         for j in 0..count.1 {
             for i in 0..count.0 {

@@ -1,0 +1,227 @@
+//! Checks of names, output paths and sizes that a scenario must pass before anything is
+//! allocated or written: each failure is a located error.
+
+use super::load::{At, Source};
+use super::{Layout, OutputSpec, Scenario, ScenarioError, SeriesSpec};
+use std::path::{Component, Path};
+
+/// Default of `solver.max_particles`: far more than the study needs (31,729), far less than
+/// would exhaust a 24 GiB machine.
+pub const DEFAULT_MAX_PARTICLES: u64 = 50_000_000;
+
+/// Memory per particle of a running scene, bytes (state, neighbour list and contact
+/// history; measured as the peak RSS of scenarios/slope10k.ron over its particle count,
+/// rounded up).
+pub const BYTES_PER_PARTICLE: u64 = 2_000;
+
+/// A group, wall or series name ends up in CSV headers and file names: no separators,
+/// quotes or control characters.
+fn check_name(name: &str, what: &str, src: &Source, at: &[At]) -> Result<(), ScenarioError> {
+    let bad = name.chars().find(|c| matches!(c, ',' | '"' | '\'' | '/' | '\\') || c.is_control());
+    if name.is_empty() || name.trim() != name || bad.is_some() {
+        let why = match bad {
+            Some(c) => format!("it contains {c:?}"),
+            None => "it is empty or starts or ends with a space".to_owned(),
+        };
+        return Err(src
+            .error_in(at, format!("the {what} name {name:?} cannot be used: {why}"))
+            .with_hint("names become CSV column headers and file names: use letters, digits, '_' and '-'"));
+    }
+    Ok(())
+}
+
+/// An output file or folder stays inside the run folder: relative, no `..`.
+fn check_output_path(path: &str, src: &Source, at: &[At]) -> Result<(), ScenarioError> {
+    let p = Path::new(path);
+    let escapes = p.components().any(|c| !matches!(c, Component::Normal(_) | Component::CurDir));
+    if path.is_empty() || escapes {
+        return Err(src
+            .error_in(at, format!("the output path {path:?} must be a relative path inside the run folder"))
+            .with_hint("give a file name such as \"series.csv\"; choose the run folder with --out"));
+    }
+    Ok(())
+}
+
+/// Names of the run, generators, walls and diagnostics; output paths; one output of each
+/// kind; no two diagnostics of one kind on one group.
+pub fn check_names(scenario: &Scenario, src: &Source) -> Result<(), ScenarioError> {
+    let name = &scenario.name;
+    let at_name = [At::Field("name")];
+    check_name(name, "run", src, &at_name)?;
+    if name == "." || name == ".." {
+        return Err(src.error_in(&at_name, format!("the run name {name:?} is not a folder name")));
+    }
+    let mut groups: Vec<&str> = Vec::new();
+    for (g, generator) in scenario.generators.iter().enumerate() {
+        if let Some(n) = &generator.name {
+            check_name(n, "generator", src, &[At::Field("generators"), At::Item(g), At::Field("name")])?;
+            groups.push(n);
+        }
+    }
+    let mut walls: Vec<&str> = Vec::new();
+    for (w, wall) in scenario.walls.iter().enumerate() {
+        let Some(n) = &wall.name else { continue };
+        let at = [At::Field("walls"), At::Item(w), At::Field("name")];
+        check_name(n, "wall", src, &at)?;
+        if walls.contains(&n.as_str()) {
+            return Err(src.error_in(&at, format!("two walls are named \"{n}\": diagnostics could not tell them apart")));
+        }
+        if groups.contains(&n.as_str()) {
+            return Err(src.error_in(&at, format!("the wall \"{n}\" has the name of a generator: a diagnostic naming it would be ambiguous")));
+        }
+        walls.push(n);
+    }
+    for (k, spec) in scenario.interactions.iter().enumerate() {
+        let same = |o: &super::InteractionSpec| {
+            let (a, b) = (&o.between.0, &o.between.1);
+            (a, b) == (&spec.between.0, &spec.between.1) || (b, a) == (&spec.between.0, &spec.between.1)
+        };
+        if scenario.interactions[..k].iter().any(same) {
+            let (a, b) = &spec.between;
+            return Err(src
+                .error_in(&[At::Field("interactions"), At::Item(k), At::Field("between")], format!("the interaction between \"{a}\" and \"{b}\" is given twice"))
+                .with_hint("keep one entry per material pair (the order of the two names does not matter)"));
+        }
+    }
+    check_outputs(&scenario.outputs, src)
+}
+
+fn check_outputs(outputs: &[OutputSpec], src: &Source) -> Result<(), ScenarioError> {
+    let mut paths: Vec<(&str, &str)> = Vec::new();
+    for (o, output) in outputs.iter().enumerate() {
+        let (kind, path, field) = match output {
+            OutputSpec::Csv { file, .. } => ("Csv", file, "file"),
+            OutputSpec::Plots { dir } => ("Plots", dir, "dir"),
+            OutputSpec::Rrd { file, .. } => ("Rrd", file, "file"),
+        };
+        let at = [At::Field("outputs"), At::Item(o), At::Field(field)];
+        if paths.iter().any(|(k, _)| *k == kind) {
+            return Err(src
+                .error_in(&[At::Field("outputs"), At::Item(o)], format!("a second {kind} output: a run writes at most one"))
+                .with_hint("put every series into the one Csv output's `series` list"));
+        }
+        check_output_path(path, src, &at)?;
+        let clean = |p: &str| Path::new(p).components().filter(|c| *c != Component::CurDir).collect::<std::path::PathBuf>();
+        if let Some((other, _)) = paths.iter().find(|(_, p)| clean(p) == clean(path)) {
+            return Err(src.error_in(&at, format!("the {kind} output would write to {path:?}, which the {other} output writes too")));
+        }
+        // The summary is written beside the CSV.
+        if let OutputSpec::Csv { file, series, .. } = output {
+            let summary = Path::new(file).with_extension("summary.ron");
+            if let Some((other, _)) = paths.iter().find(|(_, p)| clean(p) == summary) {
+                return Err(src.error_in(&at, format!("the Csv's summary {} is the {other} output's path", summary.display())));
+            }
+            check_series(series, o, src)?;
+        }
+        paths.push((kind, path));
+    }
+    Ok(())
+}
+
+/// Two diagnostics of one kind on one group (or one `Force` name) would write the same
+/// columns.
+fn check_series(series: &[SeriesSpec], o: usize, src: &Source) -> Result<(), ScenarioError> {
+    let key = |s: &SeriesSpec| -> (&'static str, Option<String>) {
+        match s {
+            SeriesSpec::Kinetic { group, .. } => ("Kinetic", Some(group.clone())),
+            SeriesSpec::DeadZone { group, .. } => ("DeadZone", Some(group.clone())),
+            SeriesSpec::Front { group, .. } => ("Front", Some(group.clone())),
+            SeriesSpec::Approach { group, .. } => ("Approach", Some(group.clone())),
+            // Both write `<group>_max_tension`.
+            SeriesSpec::Cable { group, .. } | SeriesSpec::Mesh { group } => ("Cable or Mesh", Some(group.clone())),
+            SeriesSpec::Force { name, .. } => ("Force", Some(name.clone())),
+            SeriesSpec::Energy => ("Energy", None),
+        }
+    };
+    for (s, spec) in series.iter().enumerate() {
+        if let SeriesSpec::Force { name, .. } = spec {
+            check_name(name, "series", src, &[At::Field("outputs"), At::Item(o), At::Field("series"), At::Item(s), At::Field("name")])?;
+        }
+        let k = key(spec);
+        if series[..s].iter().any(|t| key(t) == k) {
+            let on = k.1.map(|g| format!(" for \"{g}\"")).unwrap_or_default();
+            return Err(src
+                .error_in(&[At::Field("outputs"), At::Item(o), At::Field("series"), At::Item(s)], format!("a second {} series{on}: both would write the same columns", k.0))
+                .with_hint("each group (or Force name) may appear once per kind of series"));
+        }
+    }
+    Ok(())
+}
+
+/// How many spheres a layout will make, computed from its numbers before anything is
+/// allocated (an upper bound for nets and cables), saturating instead of wrapping.
+pub fn planned_particles(layout: &Layout) -> u64 {
+    let steps = |length: f64, spacing: f64| -> u64 {
+        let n = (length / spacing).round();
+        if n.is_finite() && n >= 0.0 { (n as u64).max(1) } else { u64::MAX }
+    };
+    match layout {
+        Layout::Lattice { count, .. } => (count.0 as u64).saturating_mul(count.1 as u64).saturating_mul(count.2 as u64),
+        Layout::RandomBox { count, .. } | Layout::Ring { count, .. } => *count as u64,
+        Layout::List(list) => list.len() as u64,
+        Layout::Cable { points, radius, spacing, .. } => {
+            let spacing = spacing.unwrap_or(2.0 * radius);
+            points.windows(2).fold(1u64, |n, w| n.saturating_add(steps(w[0].distance(w[1]), spacing)))
+        }
+        Layout::Net { extent, opening, radius, spacing, top_width, .. } => {
+            let spacing = spacing.unwrap_or(2.0 * radius);
+            let along_u = steps(extent.0.max(top_width.unwrap_or(extent.0)), spacing).saturating_add(1);
+            let along_v = steps(extent.1, spacing).saturating_add(1);
+            let wires = |n: u64| (n / steps(*opening, spacing).max(1)).saturating_add(2);
+            wires(along_v).saturating_mul(along_u).saturating_add(wires(along_u).saturating_mul(along_v))
+        }
+    }
+}
+
+/// The particle budget: a located error before a generator that would pass it.
+pub fn check_particle_budget(so_far: u64, planned: u64, limit: u64, src: &Source, at: &[At]) -> Result<(), ScenarioError> {
+    let total = so_far.saturating_add(planned);
+    if total <= limit {
+        return Ok(());
+    }
+    let message = if planned == u64::MAX {
+        format!("this generator would create more particles than a 64-bit count holds, above the limit of {limit}")
+    } else {
+        let gib = total as f64 * BYTES_PER_PARTICLE as f64 / (1u64 << 30) as f64;
+        format!(
+            "this generator would create {planned} particles ({total} in the scene with those before it), above the limit of {limit}: about {gib:.1} GiB at ~{} kB per particle",
+            BYTES_PER_PARTICLE / 1000
+        )
+    };
+    Err(src
+        .error_in(at, message)
+        .with_hint("check the counts, spacing and extent; raise solver.max_particles if the machine has the memory"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    #[test]
+    fn planned_counts_match_the_generators_and_never_wrap() {
+        let lattice = Layout::Lattice { radius: 1.0, origin: DVec3::ZERO, spacing: DVec3::ONE, count: (4_000_000, 4_000_000, 4_000_000) };
+        assert_eq!(planned_particles(&lattice), u64::MAX, "4e6³ does not fit in 64 bits: saturates");
+        let points = vec![DVec3::ZERO, DVec3::new(1.0, 0.0, 0.0), DVec3::new(1.0, 0.5, 0.0)];
+        let (placed, _) = crate::spawn::generators::cable(&points, 0.01, 0.02);
+        let cable = Layout::Cable { points, radius: 0.01, spacing: None, bond: String::new() };
+        assert_eq!(planned_particles(&cable), placed.len() as u64);
+        // The study's net: the bound is above the real count and within a factor 2 of it.
+        let (placed, ..) = crate::spawn::generators::net(DVec3::ZERO, DVec3::X, DVec3::Y, (9.9, 4.96), 14.86, 0.3, 0.02, 0.01);
+        let net = Layout::Net {
+            origin: DVec3::ZERO,
+            u: DVec3::X,
+            v: DVec3::Y,
+            extent: (9.9, 4.96),
+            opening: 0.3,
+            radius: 0.01,
+            spacing: None,
+            bond: String::new(),
+            top_width: Some(14.86),
+            rim: None,
+            rim_edges: Default::default(),
+        };
+        let bound = planned_particles(&net);
+        assert!(bound >= placed.len() as u64 && bound < 2 * placed.len() as u64, "bound {bound}, net {}", placed.len());
+    }
+}
