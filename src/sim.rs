@@ -14,6 +14,8 @@ use std::fmt;
 pub enum RunError {
     /// A particle's state became NaN or infinite.
     NonFinite(BlowupReport),
+    /// A batch due during the run would have been created overlapping a particle.
+    SpawnOverlap(String),
 }
 
 impl fmt::Display for RunError {
@@ -36,6 +38,7 @@ impl fmt::Display for RunError {
                     r.particle, r.step, r.time, r.position.to_array(), r.velocity.to_array(), r.cause
                 )
             }
+            RunError::SpawnOverlap(message) => write!(f, "{message}"),
         }
     }
 }
@@ -101,6 +104,9 @@ impl Simulation {
     /// Runs one step.
     pub fn step(&mut self) -> Result<(), RunError> {
         self.schedule.run(&mut self.world);
+        if let Some(message) = self.world.get_resource::<crate::spawn::SpawnCheck>().and_then(|c| c.refused.clone()) {
+            return Err(RunError::SpawnOverlap(message));
+        }
         let Some(mut report) = self.world.resource::<Blowup>().0.clone() else { return Ok(()) };
         let dt = self.world.resource::<SolverParams>().dt;
         let context = *self.world.resource::<StabilityContext>();

@@ -65,6 +65,17 @@ fn non_finite_state_stops_the_run_with_particle_step_and_time() {
     let (code, stderr) = flexdem(&["run", "tests/blowup_coincident.ron", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 3, "{stderr}");
     assert!(stderr.contains("error: the state of particle 0 became non-finite at step 1 (t = 1.000000e-6 s)"), "{stderr}");
+    assert!(stderr.contains("Likely cause: particle 0 entered the scene 1 steps earlier"), "{stderr}");
+}
+
+#[test]
+fn coincident_spheres_are_refused_where_they_are_created() {
+    let text = std::fs::read_to_string("tests/blowup_coincident.ron").unwrap().replace(", overlap_tolerance: 10", "");
+    let path = std::env::temp_dir().join("flexdem-coincident.ron");
+    std::fs::write(&path, text).unwrap();
+    let (code, stderr) = flexdem(&["check", path.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("flexdem-coincident.ron:6:45: error: generator 1 creates particles 0 at [0.0, 0.0, 0.0] and 1 at [0.0, 0.0, 0.0] overlapping by 2.000e-1 m, 200 % of the smaller radius"), "{stderr}");
 }
 
 #[test]

@@ -68,7 +68,7 @@ fn bond_1000x_stiffer_is_stable_at_the_binding_limit() {
 fn step_three_times_the_limit_is_refused() {
     let (code, stderr) = flexdem(&["check", "tests/bad_scenarios/bond_dt_3x.ron"]);
     assert_eq!(code, 2);
-    assert!(stderr.contains("bond_dt_3x.ron:4:9: error: the time step 5.0000e-5 s is above the bond stiffness limit 1.6714e-5 s (set by particle 1)"), "{stderr}");
+    assert!(stderr.contains("bond_dt_3x.ron:4:13: error: the time step 5.0000e-5 s is above the bond stiffness limit 1.6714e-5 s (set by particle 1)"), "{stderr}");
 }
 
 #[test]

@@ -1,8 +1,14 @@
 //! Checks of names, output paths and sizes that a scenario must pass before anything is
 //! allocated or written: each failure is a located error.
 
+use super::bonds::{auto_bond_pairs, AutoBond};
 use super::load::{At, Source};
-use super::{Layout, OutputSpec, Scenario, ScenarioError, SeriesSpec};
+use super::{GeneratorSpec, Layout, OutputSpec, Scenario, ScenarioError, SeriesSpec, SpawnBatch};
+use crate::components::Motion;
+use crate::spawn::overlap::{pair_overlap, wall_overlap, Overlap, Sphere};
+use crate::wall::{Wall, WallShape};
+use glam::DVec3;
+use rustc_hash::FxHashSet;
 use std::path::{Component, Path};
 
 /// Default of `solver.max_particles`: far more than the study needs (31,729), far less than
@@ -193,10 +199,69 @@ pub fn check_particle_budget(so_far: u64, planned: u64, limit: u64, src: &Source
         .with_hint("check the counts, spacing and extent; raise solver.max_particles if the machine has the memory"))
 }
 
+/// Particles created overlapping each other or a wall (see [`crate::spawn::overlap`]): the
+/// batches of one start time against each other and against the walls where those are then.
+/// Later batches meet the particles already present in the Spawn stage.
+pub fn check_initial_overlaps(
+    batches: &[SpawnBatch],
+    walls: &[Wall],
+    rules: &[AutoBond],
+    generators: &[GeneratorSpec],
+    tolerance: f64,
+    src: &Source,
+) -> Result<(), ScenarioError> {
+    let generator = |g: usize| match &generators[g].name {
+        Some(name) => format!("generator \"{name}\""),
+        None => format!("generator {}", g + 1),
+    };
+    let hint = format!(
+        "move them apart; if the overlap is intended, bond the pair or raise solver.overlap_tolerance (now {tolerance} of the smaller radius)"
+    );
+    let mut first = 0;
+    while first < batches.len() {
+        let t = batches[first].start_time;
+        let end = first + batches[first..].iter().take_while(|b| b.start_time == t).count();
+        let group = &batches[first..end];
+        first = end;
+        let particles: Vec<_> = group.iter().flat_map(|b| b.particles.iter().map(move |p| (p, b.generator.0))).collect();
+        let Some(base) = particles.first().map(|(p, _)| p.id.0) else { continue };
+        let spheres: Vec<Sphere> = particles.iter().map(|(p, _)| Sphere { x: p.position.0, r: p.radius.0, free: p.motion == Motion::Free }).collect();
+        let mut bonded: FxHashSet<(u32, u32)> = group.iter().flat_map(|b| &b.bonds).map(|b| (b.i - base, b.j - base)).collect();
+        let x: Vec<DVec3> = spheres.iter().map(|s| s.x).collect();
+        let materials: Vec<u16> = particles.iter().map(|(p, _)| p.material.0).collect();
+        for rule in rules {
+            bonded.extend(auto_bond_pairs(rule, &x, &materials));
+        }
+        let at = |k: usize| [At::Field("generators"), At::Item(particles[k].1), At::Field("layout")];
+        let percent = |depth: f64, r: f64| 100.0 * depth / r;
+        if let Some(Overlap::Pair { a, b, depth }) = pair_overlap(&spheres, 0, &bonded, tolerance) {
+            let (pa, pb) = (particles[a].0, particles[b].0);
+            let r = pa.radius.0.min(pb.radius.0);
+            let from = if particles[a].1 == particles[b].1 { String::new() } else { format!(" (the first from {})", generator(particles[a].1)) };
+            return Err(src
+                .error_in(&at(b), format!(
+                    "{} creates particles {} at {:?} and {} at {:?} overlapping by {depth:.3e} m, {:.0} % of the smaller radius{from}: the first step would catapult them apart",
+                    generator(particles[b].1), pa.id.0, pa.position.0.to_array(), pb.id.0, pb.position.0.to_array(), percent(depth, r)
+                ))
+                .with_hint(hint));
+        }
+        let moved: Vec<(&WallShape, DVec3)> = walls.iter().map(|w| (&w.shape, w.velocity * t)).collect();
+        if let Some(Overlap::Wall { p, wall, depth }) = wall_overlap(&spheres, 0, &moved, tolerance) {
+            let q = particles[p].0;
+            return Err(src
+                .error_in(&at(p), format!(
+                    "{} creates particle {} at {:?} overlapping the wall \"{}\" by {depth:.3e} m, {:.0} % of its radius: the first step would catapult it",
+                    generator(particles[p].1), q.id.0, q.position.0.to_array(), walls[wall].name, percent(depth, q.radius.0)
+                ))
+                .with_hint(hint));
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::DVec3;
 
     #[test]
     fn planned_counts_match_the_generators_and_never_wrap() {

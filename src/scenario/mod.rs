@@ -81,6 +81,14 @@ pub struct Solver {
     /// allocated; default 50 million).
     #[serde(default = "default_max_particles")]
     pub max_particles: u64,
+    /// Largest overlap between particles, or a particle and a wall, accepted where they are
+    /// created, as a fraction of the smaller radius (default 0.01); bonded pairs are exempt.
+    #[serde(default = "default_overlap_tolerance", deserialize_with = "non_negative")]
+    pub overlap_tolerance: f64,
+}
+
+fn default_overlap_tolerance() -> f64 {
+    crate::spawn::overlap::DEFAULT_TOLERANCE
 }
 
 fn default_max_particles() -> u64 {

@@ -25,6 +25,9 @@ pub struct SpawnBatch {
     pub bonds: Vec<Bond>,
     /// Constant external force on each particle of the batch, N.
     pub load: DVec3,
+    /// The generator it comes from (index in the scenario), and where that is written
+    /// (`file:line:col`, for errors found when the batch spawns).
+    pub generator: (usize, String),
 }
 
 /// A validated, resolved scenario: everything the plugins need to build the step.
@@ -220,7 +223,9 @@ impl Scene {
                     bond_types.bond(bond_kind, (a, placed[a as usize].radius), (b, placed[b as usize].radius), generator.start_time)
                 })
                 .collect();
-            batches.push(SpawnBatch { start_time: generator.start_time, particles, bonds, load: generator.load });
+            let origin = src.error_in(&here("layout"), "");
+            let origin = format!("{}:{}:{}", origin.file, origin.line, origin.col);
+            batches.push(SpawnBatch { start_time: generator.start_time, particles, bonds, load: generator.load, generator: (g, origin) });
         }
         // Ids are table rows: number the particles in the order they will be spawned.
         batches.sort_by(|a, b| a.start_time.total_cmp(&b.start_time));
@@ -285,6 +290,8 @@ impl Scene {
         }
         let fallback = InteractionProps { friction: 0.0, rolling_friction: 0.0, restitution: 1.0 };
         let interactions = InteractionTable::new(&materials.materials, |a, b| props[a * n + b].unwrap_or(fallback));
+
+        super::checks::check_initial_overlaps(&batches, &walls, &auto_bonds, &scenario.generators, scenario.solver.overlap_tolerance, src)?;
 
         // Time step.
         let solver = &scenario.solver;

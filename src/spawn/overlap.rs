@@ -1,0 +1,138 @@
+//! Checked initial states: spheres created overlapping each other or a wall would be
+//! catapulted apart by the Hertz force of that overlap at the first step (hundreds of m/s
+//! from a 50 % overlap). Plain functions, no ECS: the scene uses them on the batches due at
+//! t = 0, the Spawn stage on every later batch against the particles already there.
+//!
+//! An overlap counts when it is deeper than `tolerance` × the smaller radius (the particle's
+//! for a wall). Pairs that are bonded (by their generator or by an auto-bonding rule) are
+//! exempt: nets and cables overlap their neighbours by design. So are pairs that cannot
+//! push each other (two immovable particles; an immovable particle and a wall).
+
+use crate::wall::geometry::{closest_point_on_rectangle, closest_point_on_triangle};
+use crate::wall::WallShape;
+use glam::DVec3;
+use rustc_hash::FxHashSet;
+
+/// Default overlap tolerance: 1 % of the smaller radius.
+pub const DEFAULT_TOLERANCE: f64 = 0.01;
+
+/// A sphere as the check sees it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sphere {
+    /// Centre, m.
+    pub x: DVec3,
+    /// Radius, m.
+    pub r: f64,
+    /// Whether forces move it (free particles).
+    pub free: bool,
+}
+
+/// The first overlap found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Overlap {
+    /// Spheres `a` < `b` overlap by `depth` metres.
+    Pair {
+        /// Index of the first sphere.
+        a: usize,
+        /// Index of the second sphere.
+        b: usize,
+        /// Overlap r_a + r_b − |x_a − x_b|, m.
+        depth: f64,
+    },
+    /// Sphere `p` overlaps wall `wall` by `depth` metres.
+    Wall {
+        /// Index of the sphere.
+        p: usize,
+        /// Index of the wall.
+        wall: usize,
+        /// Overlap, m (r − distance to the surface; for a plane, past it counts in full).
+        depth: f64,
+    },
+}
+
+/// The deepest pair overlap among spheres `first_new..` and between them and the spheres
+/// before (which are already in the world), or `None`.
+pub fn pair_overlap(spheres: &[Sphere], first_new: usize, bonded: &FxHashSet<(u32, u32)>, tolerance: f64) -> Option<Overlap> {
+    let x: Vec<DVec3> = spheres.iter().map(|s| s.x).collect();
+    let r: Vec<f64> = spheres.iter().map(|s| s.r).collect();
+    let r_min = r.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut worst: Option<Overlap> = None;
+    for [i, j] in crate::broad_phase::grid::find_pairs(&x, &r, 0.0, r_min) {
+        let (a, b) = (i.min(j) as usize, i.max(j) as usize);
+        let (sa, sb) = (spheres[a], spheres[b]);
+        if b < first_new || !(sa.free || sb.free) || bonded.contains(&(a as u32, b as u32)) {
+            continue;
+        }
+        let depth = sa.r + sb.r - sa.x.distance(sb.x);
+        if depth > tolerance * sa.r.min(sb.r) && worst.is_none_or(|w| matches!(w, Overlap::Pair { depth: d, .. } if depth > d)) {
+            worst = Some(Overlap::Pair { a, b, depth });
+        }
+    }
+    worst
+}
+
+/// Distance from `x` to the surface of a wall shifted by `offset`; negative behind a plane.
+pub fn wall_distance(shape: &WallShape, offset: DVec3, x: DVec3) -> f64 {
+    match shape {
+        WallShape::Plane { point, normal } => (x - (*point + offset)).dot(*normal),
+        WallShape::Rectangle { origin, u, v } => closest_point_on_rectangle(x, *origin + offset, *u, *v).distance(x),
+        WallShape::Mesh(mesh) => mesh
+            .triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|k| mesh.vertices[k as usize] + offset);
+                closest_point_on_triangle(x, a, b, c).0.distance(x)
+            })
+            .fold(f64::INFINITY, f64::min),
+    }
+}
+
+/// The deepest overlap of a free sphere `first_new..` with a wall, or `None`.
+pub fn wall_overlap(spheres: &[Sphere], first_new: usize, walls: &[(&WallShape, DVec3)], tolerance: f64) -> Option<Overlap> {
+    let mut worst: Option<Overlap> = None;
+    for (p, s) in spheres.iter().enumerate().skip(first_new).filter(|(_, s)| s.free) {
+        for (w, (shape, offset)) in walls.iter().enumerate() {
+            let depth = s.r - wall_distance(shape, *offset, s.x);
+            if depth > tolerance * s.r && worst.is_none_or(|o| matches!(o, Overlap::Wall { depth: d, .. } if depth > d)) {
+                worst = Some(Overlap::Wall { p, wall: w, depth });
+            }
+        }
+    }
+    worst
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn free(x: f64, r: f64) -> Sphere {
+        Sphere { x: DVec3::new(x, 0.0, 0.0), r, free: true }
+    }
+
+    #[test]
+    fn the_deepest_new_pair_is_found_and_bonded_pairs_are_exempt() {
+        let s = [free(0.0, 0.1), free(0.19, 0.1), free(0.5, 0.1), free(0.55, 0.1)];
+        let none = FxHashSet::default();
+        assert_eq!(pair_overlap(&s, 0, &none, 0.01), Some(Overlap::Pair { a: 2, b: 3, depth: 0.2 - 0.05000000000000004 }));
+        // Only pairs with a new sphere (index ≥ 3) count.
+        assert!(matches!(pair_overlap(&s, 3, &none, 0.01), Some(Overlap::Pair { a: 2, b: 3, .. })));
+        let bonded: FxHashSet<(u32, u32)> = [(2, 3)].into_iter().collect();
+        assert!(matches!(pair_overlap(&s, 0, &bonded, 0.01), Some(Overlap::Pair { a: 0, b: 1, .. })));
+        // 0.01 m of overlap is 10 % of the radius: within a 20 % tolerance.
+        assert_eq!(pair_overlap(&s, 0, &bonded, 0.2), None);
+    }
+
+    #[test]
+    fn spheres_straddling_or_behind_walls_overlap_them() {
+        let plane = WallShape::Plane { point: DVec3::ZERO, normal: DVec3::X };
+        let rect = WallShape::Rectangle { origin: DVec3::new(1.0, -1.0, -1.0), u: DVec3::Y * 2.0, v: DVec3::Z * 2.0 };
+        let walls = [(&plane, DVec3::ZERO), (&rect, DVec3::ZERO)];
+        // Behind the plane: the overlap is the radius plus the distance behind.
+        assert_eq!(wall_overlap(&[free(-0.05, 0.1)], 0, &walls, 0.01), Some(Overlap::Wall { p: 0, wall: 0, depth: 0.15000000000000002 }));
+        // Centred on the rectangle: overlap = radius.
+        assert_eq!(wall_overlap(&[free(1.0, 0.1)], 0, &walls, 0.01), Some(Overlap::Wall { p: 0, wall: 1, depth: 0.1 }));
+        assert_eq!(wall_overlap(&[free(0.5, 0.1)], 0, &walls, 0.01), None);
+        // An immovable sphere in a wall feels no force: not an overlap.
+        assert_eq!(wall_overlap(&[Sphere { free: false, ..free(1.0, 0.1) }], 0, &walls, 0.01), None);
+    }
+}
