@@ -155,7 +155,7 @@ pub fn final_kick(
     }
 }
 
-/// Steps between two samples of the energy watch (a sample costs about one contact pass).
+/// Most steps between two samples of the energy watch (a sample costs about one contact pass).
 pub const ENERGY_WATCH_EVERY: u64 = 250;
 
 /// Energy beyond the budget that stops the run, as a fraction of the energy in play: above
@@ -198,7 +198,9 @@ impl Plugin for IntegratePlugin {
         world.insert_resource(StabilityContext { limit, which, damping: scene.scenario.solver.damping });
         schedule.add_systems(kick_and_drift.in_set(StepSet::IntegrateFirst));
         if energy_watch_possible(scene) {
-            world.insert_resource(EnergyWatch::new(ENERGY_WATCH_EVERY, ENERGY_WATCH_TOLERANCE));
+            // At least 100 samples over a short run, one every 250 steps over a long one.
+            let every = (scene.step_count() / 100).clamp(1, ENERGY_WATCH_EVERY);
+            world.insert_resource(EnergyWatch::new(every, ENERGY_WATCH_TOLERANCE));
             let due = |clock: Res<Clock>, watch: Res<EnergyWatch>| clock.step % watch.every == 0;
             schedule.add_systems((final_kick, watch_energy.run_if(due), advance_clock).chain().in_set(StepSet::IntegrateFinal));
         } else {
