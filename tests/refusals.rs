@@ -71,7 +71,7 @@ fn scenes_beyond_the_particle_limit_are_refused_before_allocating() {
         "List([(position: (0, 0, 0.2), radius: 0.1)])",
         "Lattice(radius: 0.1, origin: (0, 0, 0.2), spacing: (0.2, 0.2, 0.2), count: (4000000, 4000000, 4000000))",
     );
-    refuses("huge_lattice", &huge, "4:61", "more particles than a 64-bit count holds, above the limit of 50000000");
+    refuses("huge_lattice", &huge, "4:61", "more particles than a 64-bit count holds, above the limit of 10000000");
     let net = variant(
         "List([(position: (0, 0, 0.2), radius: 0.1)])",
         "Net(origin: (0, 0, 1), u: (1, 0, 0), v: (0, 1, 0), extent: (1000, 1000), opening: 0.0002, radius: 0.0001, bond: \"b\")",

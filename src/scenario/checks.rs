@@ -11,14 +11,15 @@ use glam::DVec3;
 use rustc_hash::FxHashSet;
 use std::path::{Component, Path};
 
-/// Default of `solver.max_particles`: far more than the study needs (31,729), far less than
-/// would exhaust a 24 GiB machine.
-pub const DEFAULT_MAX_PARTICLES: u64 = 50_000_000;
+/// Default of `solver.max_particles`: what a 24 GiB machine holds with room to spare
+/// (15 GiB at [`BYTES_PER_PARTICLE`]), 300 × the study's 31,729 particles.
+pub const DEFAULT_MAX_PARTICLES: u64 = 10_000_000;
 
-/// Memory per particle of a running scene, bytes (state, neighbour list and contact
-/// history; measured as the peak RSS of scenarios/slope10k.ron over its particle count,
-/// rounded up).
-pub const BYTES_PER_PARTICLE: u64 = 2_000;
+/// Memory per particle of a running scene, bytes: the peak RSS of `flexdem run` grew by
+/// 1.05 kB per particle from scenarios/slope10k.ron to the same slope with 100,000 spheres
+/// (a lattice, 300 steps), and was 1.5 kB per particle on scenarios/xiao2019_flexible.ron
+/// (bonds, 100 steps); the larger figure is used.
+pub const BYTES_PER_PARTICLE: u64 = 1_500;
 
 /// A group, wall or series name ends up in CSV headers and file names: no separators,
 /// quotes or control characters.
@@ -190,8 +191,8 @@ pub fn check_particle_budget(so_far: u64, planned: u64, limit: u64, src: &Source
     } else {
         let gib = total as f64 * BYTES_PER_PARTICLE as f64 / (1u64 << 30) as f64;
         format!(
-            "this generator would create {planned} particles ({total} in the scene with those before it), above the limit of {limit}: about {gib:.1} GiB at ~{} kB per particle",
-            BYTES_PER_PARTICLE / 1000
+            "this generator would create {planned} particles ({total} in the scene with those before it), above the limit of {limit}: about {gib:.1} GiB at ~{:.1} kB per particle",
+            BYTES_PER_PARTICLE as f64 / 1000.0
         )
     };
     Err(src

@@ -78,7 +78,7 @@ pub struct Solver {
     #[serde(default)]
     pub normal_force: NormalForceClip,
     /// Largest number of particles the scene may create (checked before anything is
-    /// allocated; default 50 million).
+    /// allocated; default 10 million: about 15 GiB).
     #[serde(default = "default_max_particles")]
     pub max_particles: u64,
     /// Largest overlap between particles, or a particle and a wall, accepted where they are
