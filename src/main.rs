@@ -178,6 +178,12 @@ fn main() -> ExitCode {
                 scene.out_dir = out;
             }
             let threads = threads.unwrap_or(scene.scenario.solver.threads);
+            // More workers than a few per core only cost time (100,000 took minutes to start).
+            let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+            if threads > 4 * cores {
+                eprintln!("error: {threads} worker threads asked for on a machine with {cores} cores; use at most {} (0 = one per core)", 4 * cores);
+                return ExitCode::from(2);
+            }
             let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
                 Ok(pool) => pool,
                 Err(e) => {

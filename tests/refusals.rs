@@ -134,3 +134,11 @@ fn a_step_above_forty_percent_of_the_limit_is_a_located_warning() {
     assert_eq!(code, 0, "{stderr}");
     assert!(stderr.starts_with(&format!("{path}:1:48: warning: the time step is 60 % of the Rayleigh limit")), "{stderr}");
 }
+
+#[test]
+fn thousands_of_worker_threads_are_refused() {
+    let (_, _, path) = check("threads", BASE);
+    let (code, stderr) = flexdem(&["run", &path, "--threads", "100000", "--steps", "1"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("error: 100000 worker threads asked for on a machine with"), "{stderr}");
+}
