@@ -1,14 +1,13 @@
 //! Checks of names, output paths and sizes that a scenario must pass before anything is
 //! allocated or written: each failure is a located error.
 
-use super::bonds::{auto_bond_pairs, AutoBond};
+use super::bonds::AutoBond;
 use super::load::{At, Source};
 use super::{GeneratorSpec, Layout, OutputSpec, Scenario, ScenarioError, SeriesSpec, SpawnBatch};
 use crate::components::Motion;
-use crate::spawn::overlap::{pair_overlap, wall_overlap, Overlap, Sphere};
+use crate::spawn::overlap::{bonded_pairs, pair_overlap, wall_overlap, Overlap, Sphere};
 use crate::wall::{Wall, WallShape};
 use glam::DVec3;
-use rustc_hash::FxHashSet;
 use std::path::{Component, Path};
 
 /// Default of `solver.max_particles`: what a 24 GiB machine holds with room to spare
@@ -227,12 +226,10 @@ pub fn check_initial_overlaps(
         let particles: Vec<_> = group.iter().flat_map(|b| b.particles.iter().map(move |p| (p, b.generator.0))).collect();
         let Some(base) = particles.first().map(|(p, _)| p.id.0) else { continue };
         let spheres: Vec<Sphere> = particles.iter().map(|(p, _)| Sphere { x: p.position.0, r: p.radius.0, free: p.motion == Motion::Free }).collect();
-        let mut bonded: FxHashSet<(u32, u32)> = group.iter().flat_map(|b| &b.bonds).map(|b| (b.i - base, b.j - base)).collect();
         let x: Vec<DVec3> = spheres.iter().map(|s| s.x).collect();
         let materials: Vec<u16> = particles.iter().map(|(p, _)| p.material.0).collect();
-        for rule in rules {
-            bonded.extend(auto_bond_pairs(rule, &x, &materials));
-        }
+        let bonds = group.iter().flat_map(|b| &b.bonds).map(|b| (b.i - base, b.j - base));
+        let bonded = bonded_pairs(bonds, rules, &x, &materials);
         let at = |k: usize| [At::Field("generators"), At::Item(particles[k].1), At::Field("layout")];
         let percent = |depth: f64, r: f64| 100.0 * depth / r;
         if let Some(Overlap::Pair { a, b, depth }) = pair_overlap(&spheres, 0, &bonded, tolerance) {

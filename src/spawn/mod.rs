@@ -7,7 +7,7 @@ pub mod overlap;
 
 use crate::components::{MaterialIndex, Motion, Particle, ParticleId, Position, Radius};
 use crate::plugin::Plugin;
-use crate::scenario::bonds::{auto_bond_pairs, AutoBond};
+use crate::scenario::bonds::AutoBond;
 use crate::scenario::{Scene, SpawnBatch};
 use crate::schedule::StepSet;
 use crate::solver::Clock;
@@ -67,12 +67,9 @@ fn refusal(world: &mut World, batch: &SpawnBatch) -> Option<String> {
     present.extend(batch.particles.iter().map(|p| (p.id.0, p.position.0, p.radius.0, p.motion, p.material.0)));
     let spheres: Vec<overlap::Sphere> = present.iter().map(|p| overlap::Sphere { x: p.1, r: p.2, free: p.3 == Motion::Free }).collect();
     // Ids are rows here: the batch's ids follow those present.
-    let mut bonded: rustc_hash::FxHashSet<(u32, u32)> = batch.bonds.iter().map(|b| (b.i, b.j)).collect();
     let x: Vec<_> = spheres.iter().map(|s| s.x).collect();
     let materials: Vec<u16> = present.iter().map(|p| p.4).collect();
-    for rule in &check.rules {
-        bonded.extend(auto_bond_pairs(rule, &x, &materials));
-    }
+    let bonded = overlap::bonded_pairs(batch.bonds.iter().map(|b| (b.i, b.j)), &check.rules, &x, &materials);
     let overlap::Overlap::Pair { a, b, depth } = overlap::pair_overlap(&spheres, first_new, &bonded, check.tolerance)? else { return None };
     let (pa, pb) = (present[a], present[b]);
     Some(format!(

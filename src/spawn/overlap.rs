@@ -8,6 +8,7 @@
 //! exempt: nets and cables overlap their neighbours by design. So are pairs that cannot
 //! push each other (two immovable particles; an immovable particle and a wall).
 
+use crate::scenario::bonds::{auto_bond_pairs, AutoBond};
 use crate::wall::geometry::{closest_point_on_rectangle, closest_point_on_triangle};
 use crate::wall::WallShape;
 use glam::DVec3;
@@ -48,6 +49,16 @@ pub enum Overlap {
         /// Overlap, m (r − distance to the surface; for a plane, past it counts in full).
         depth: f64,
     },
+}
+
+/// Pairs that may overlap: bonded by their generator (`bonds`, as sphere indices) or by an
+/// auto-bonding rule.
+pub fn bonded_pairs(bonds: impl Iterator<Item = (u32, u32)>, rules: &[AutoBond], x: &[DVec3], materials: &[u16]) -> FxHashSet<(u32, u32)> {
+    let mut pairs: FxHashSet<(u32, u32)> = bonds.map(|(i, j)| (i.min(j), i.max(j))).collect();
+    for rule in rules {
+        pairs.extend(auto_bond_pairs(rule, x, materials));
+    }
+    pairs
 }
 
 /// The deepest pair overlap among spheres `first_new..` and between them and the spheres
