@@ -191,7 +191,8 @@ fn main() -> ExitCode {
 }
 
 fn check(scene: &Scene) -> ExitCode {
-    let sim = match Simulation::new(scene) {
+    // Built only: no output is opened, an earlier run's files stay as they are.
+    let sim = match Simulation::build(scene) {
         Ok(sim) => sim,
         Err(e) => {
             eprintln!("error: {e}");
@@ -224,6 +225,12 @@ fn check(scene: &Scene) -> ExitCode {
 }
 
 fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
+    // Installed first: a Ctrl-C while the outputs open still ends the run cleanly.
+    let stop = flexdem::interrupt::StopRequest::on_signals().unwrap_or_else(|e| {
+        eprintln!("warning: cannot catch SIGINT/SIGTERM ({e}): a Ctrl-C will lose the end of the outputs");
+        Default::default()
+    });
+    // Opens every output: one that cannot be created stops here, before the first step.
     let mut sim = match Simulation::new(scene) {
         Ok(sim) => sim,
         Err(e) => {
@@ -231,6 +238,7 @@ fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    sim.stop_on(stop);
     let total = steps.unwrap_or(sim.total_steps);
     let n = scene.particle_count() as f64;
     eprintln!(
@@ -265,8 +273,10 @@ fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     let clock = sim.clock();
-    // The outputs are finished even after a failure: the series up to it are what explains it.
-    match sim.finish(&scene.scenario.name) {
+    // The outputs are finished even after a failure or a stop: the series up to it are
+    // what explains it.
+    let finished = sim.finish(&scene.scenario.name);
+    match &finished {
         Ok(files) => {
             let (plots, others): (Vec<_>, Vec<_>) = files.iter().partition(|f| f.extension().is_some_and(|e| e == "png"));
             for f in others {
@@ -276,11 +286,24 @@ fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
                 eprintln!("wrote {} plots in {}", plots.len(), dir.display());
             }
         }
-        Err(e) => eprintln!("warning: {e}"),
+        Err(e) => eprintln!("error: {e}"),
     }
-    if let Err(e) = result {
-        eprintln!("error: {e}");
-        return ExitCode::from(3);
+    match result {
+        // 128 + the signal, as a shell reports a process the signal ended.
+        Err(e @ flexdem::RunError::Interrupted { signal, .. }) => {
+            eprintln!("{e}: the outputs hold the run up to there");
+            return ExitCode::from(128u8.saturating_add(signal as u8));
+        }
+        Err(e @ flexdem::RunError::Output { .. }) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(4);
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(3);
+        }
+        Ok(()) if finished.is_err() => return ExitCode::from(4),
+        Ok(()) => {}
     }
     println!(
         "done: {} steps to t = {:.4} s in {:.2} s wall time, {:.3e} particle-steps/s",

@@ -5,6 +5,7 @@
 
 use crate::scenario::Scene;
 use bevy_ecs::prelude::*;
+use std::path::PathBuf;
 
 /// A capability of the engine.
 pub trait Plugin {
@@ -14,6 +15,15 @@ pub trait Plugin {
     fn wanted(&self, scene: &Scene) -> Option<String>;
     /// Inserts resources and adds systems (each inside one [`crate::schedule::StepSet`]).
     fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String>;
+    /// Creates the plugin's output files, before the first step (never by `flexdem check`).
+    /// An error names the file and why it cannot be written.
+    fn open_outputs(&self, _world: &mut World) -> Result<(), String> {
+        Ok(())
+    }
+    /// Completes the outputs after the last step (or a stop); returns the files written.
+    fn finish_outputs(&self, _world: &mut World, _scenario: &str) -> Result<Vec<PathBuf>, String> {
+        Ok(Vec::new())
+    }
 }
 
 /// Every plugin, in build order.

@@ -20,6 +20,9 @@
 //!
 //! The schedule runs single-threaded with ambiguity detection as an error: systems are
 //! ordered, parallelism lives inside them (rayon), so results do not depend on threads.
+//!
+//! Before the first step the schedule runs once as a sampling pass ([`SamplingOnly`]): the
+//! stages 1–8 are skipped, so the series and the recording start with the state at t = 0.
 
 use bevy_ecs::schedule::{LogLevel, ScheduleBuildSettings, ScheduleLabel, SingleThreadedExecutor};
 use bevy_ecs::prelude::*;
@@ -53,6 +56,16 @@ pub enum StepSet {
     Record,
 }
 
+/// Present while the schedule runs as the sampling pass: nothing moves, only the
+/// Diagnostics and Record stages run (the series' and the recording's t = 0).
+#[derive(Resource, Debug, Default)]
+pub struct SamplingOnly;
+
+/// Run condition of everything that belongs to a step proper (not to the sampling pass).
+pub fn stepping(sampling: Option<Res<SamplingOnly>>) -> bool {
+    sampling.is_none()
+}
+
 /// An empty step schedule with the sets chained in order.
 pub fn new_step_schedule() -> Schedule {
     let mut schedule = Schedule::new(Step);
@@ -75,6 +88,19 @@ pub fn new_step_schedule() -> Schedule {
             StepSet::Record,
         )
             .chain(),
+    );
+    schedule.configure_sets(
+        (
+            StepSet::Spawn,
+            StepSet::IntegrateFirst,
+            StepSet::BroadPhase,
+            StepSet::Contact,
+            StepSet::Bond,
+            StepSet::Breakage,
+            StepSet::PostForce,
+            StepSet::IntegrateFinal,
+        )
+            .distributive_run_if(stepping),
     );
     schedule
 }

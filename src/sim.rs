@@ -1,9 +1,11 @@
 //! A runnable simulation: the ECS world and the step schedule the plugins built for a scene.
 
 use crate::components::*;
-use crate::plugin::all_plugins;
+use crate::interrupt::{signal_name, StopRequest};
+use crate::output::WriteFailure;
+use crate::plugin::{all_plugins, Plugin};
 use crate::scenario::Scene;
-use crate::schedule::new_step_schedule;
+use crate::schedule::{new_step_schedule, SamplingOnly};
 use crate::solver::{Blowup, BlowupReason, BlowupReport, Clock, SolverParams, StabilityContext};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -14,6 +16,25 @@ use std::fmt;
 pub enum RunError {
     /// A particle's state became NaN or infinite.
     NonFinite(BlowupReport),
+    /// An output could not be written (disk full, a folder removed): the run stopped after
+    /// `step`, its outputs hold it up to the last complete row.
+    Output {
+        /// The file and the error.
+        message: String,
+        /// The step that failed to write.
+        step: u64,
+        /// Its simulated time, s.
+        time: f64,
+    },
+    /// A signal (SIGINT, SIGTERM) asked the run to stop; it stopped after `step`.
+    Interrupted {
+        /// The signal number.
+        signal: i32,
+        /// The last step run.
+        step: u64,
+        /// Its simulated time, s.
+        time: f64,
+    },
 }
 
 impl fmt::Display for RunError {
@@ -35,6 +56,12 @@ impl fmt::Display for RunError {
                     "the state of particle {} {what} at step {} (t = {:.6e} s): position {:?}, velocity {:?}. The run is unstable. Likely cause: {}",
                     r.particle, r.step, r.time, r.position.to_array(), r.velocity.to_array(), r.cause
                 )
+            }
+            RunError::Output { message, step, time } => {
+                write!(f, "{message}, at step {step} (t = {time:.6e} s): the run stops there; its outputs hold it up to the last complete row")
+            }
+            RunError::Interrupted { signal, step, time } => {
+                write!(f, "stopped by {} after step {step} (t = {time:.6e} s)", signal_name(*signal))
             }
         }
     }
@@ -70,23 +97,42 @@ pub struct Simulation {
     pub total_steps: u64,
     /// (first particle id, start time) of every spawn batch, in id order.
     spawn_times: Vec<(u32, f64)>,
+    /// The enabled plugins (they open and finish their outputs).
+    plugins: Vec<Box<dyn Plugin>>,
+    /// Asks [`Simulation::run_steps`] to stop between two steps.
+    stop: StopRequest,
 }
 
 impl Simulation {
-    /// Builds the world and the schedule for a scene.
+    /// Builds the world and the schedule for a scene, opens every output (a file that cannot
+    /// be created is an error naming it) and samples the state at t = 0: ready to run.
     pub fn new(scene: &Scene) -> Result<Self, String> {
+        let mut sim = Self::build(scene)?;
+        for plugin in &sim.plugins {
+            plugin.open_outputs(&mut sim.world)?;
+        }
+        sim.sample().map_err(|e| e.to_string())?;
+        Ok(sim)
+    }
+
+    /// Builds the world and the schedule without touching any file (what `flexdem check`
+    /// inspects). Running it writes no output and has no t = 0 sample: use [`Simulation::new`].
+    pub fn build(scene: &Scene) -> Result<Self, String> {
         let mut world = World::new();
         let solver = &scene.scenario.solver;
         world.insert_resource(SolverParams { dt: scene.dt, gravity: solver.gravity, clip: solver.normal_force });
         world.insert_resource(Clock::default());
         world.insert_resource(scene.materials.clone());
         world.insert_resource(scene.interactions.clone());
+        world.init_resource::<WriteFailure>();
         let mut schedule = new_step_schedule();
         let mut enabled = Vec::new();
+        let mut plugins = Vec::new();
         for plugin in all_plugins() {
             if let Some(reason) = plugin.wanted(scene) {
                 plugin.build(scene, &mut world, &mut schedule)?;
                 enabled.push((plugin.name(), reason));
+                plugins.push(plugin);
             }
         }
         schedule.initialize(&mut world).map_err(|e| format!("the step schedule is inconsistent: {e}"))?;
@@ -95,36 +141,80 @@ impl Simulation {
             crate::spawn::spawn_due(&mut world);
         }
         let spawn_times = scene.spawns.iter().filter_map(|b| Some((b.particles.first()?.id.0, b.start_time))).collect();
-        Ok(Self { world, schedule, enabled, total_steps: scene.step_count(), spawn_times })
+        Ok(Self { world, schedule, enabled, total_steps: scene.step_count(), spawn_times, plugins, stop: StopRequest::default() })
     }
 
     /// Runs one step.
     pub fn step(&mut self) -> Result<(), RunError> {
         self.schedule.run(&mut self.world);
-        let Some(mut report) = self.world.resource::<Blowup>().0.clone() else { return Ok(()) };
-        let dt = self.world.resource::<SolverParams>().dt;
-        let context = *self.world.resource::<StabilityContext>();
-        let spawned_at = self.spawn_times.iter().rev().find(|(first, _)| *first <= report.particle).map(|s| s.1);
-        report.cause = report.likely_cause(dt, &context, spawned_at);
-        Err(RunError::NonFinite(report))
+        if let Some(mut report) = self.world.resource::<Blowup>().0.clone() {
+            let dt = self.world.resource::<SolverParams>().dt;
+            let context = *self.world.resource::<StabilityContext>();
+            let spawned_at = self.spawn_times.iter().rev().find(|(first, _)| *first <= report.particle).map(|s| s.1);
+            report.cause = report.likely_cause(dt, &context, spawned_at);
+            return Err(RunError::NonFinite(report));
+        }
+        self.outputs_written()
     }
 
-    /// Runs `n` steps, calling `progress` after each.
+    /// The sampling pass: the series row and the recording frame of the state as it is,
+    /// without a step (the t = 0 of every output).
+    fn sample(&mut self) -> Result<(), RunError> {
+        self.world.insert_resource(SamplingOnly);
+        self.schedule.run(&mut self.world);
+        self.world.remove_resource::<SamplingOnly>();
+        self.outputs_written()
+    }
+
+    /// An error if an output failed to write in the last pass.
+    fn outputs_written(&self) -> Result<(), RunError> {
+        match &self.world.resource::<WriteFailure>().0 {
+            Some(message) => {
+                let clock = self.clock();
+                Err(RunError::Output { message: message.clone(), step: clock.step, time: clock.time })
+            }
+            None => Ok(()),
+        }
+    }
+
+    /// From now on, [`Simulation::run_steps`] stops between two steps once `stop` is set.
+    pub fn stop_on(&mut self, stop: StopRequest) {
+        self.stop = stop;
+    }
+
+    /// Runs `n` steps, calling `progress` after each; stops early with
+    /// [`RunError::Interrupted`] when the stop request is set.
     pub fn run_steps(&mut self, n: u64, mut progress: impl FnMut(&Clock)) -> Result<(), RunError> {
         for _ in 0..n {
+            if let Some(signal) = self.stop.signal() {
+                let clock = self.clock();
+                return Err(RunError::Interrupted { signal, step: clock.step, time: clock.time });
+            }
             self.step()?;
             progress(self.world.resource::<Clock>());
         }
         Ok(())
     }
 
-    /// Ends the run's outputs: flushes the series, writes their summary and plots. Returns
-    /// the files written.
+    /// Completes the run's outputs: the last row and frame (the state the run ended in, if
+    /// it is sound and the outputs still write), the series' summary and plots, the
+    /// recording closed. Every output is completed even when one fails. Returns the files
+    /// written.
     pub fn finish(&mut self, scenario: &str) -> Result<Vec<std::path::PathBuf>, String> {
-        match self.world.get_resource_mut::<crate::diagnostics::SeriesTable>() {
-            Some(mut table) => table.finish(scenario),
-            None => Ok(Vec::new()),
+        let (mut written, mut errors) = (Vec::new(), Vec::new());
+        let sound = self.world.get_resource::<Blowup>().is_none_or(|b| b.0.is_none());
+        if sound && self.outputs_written().is_ok() {
+            if let Err(e) = self.sample() {
+                errors.push(e.to_string());
+            }
         }
+        for plugin in &self.plugins {
+            match plugin.finish_outputs(&mut self.world, scenario) {
+                Ok(files) => written.extend(files),
+                Err(e) => errors.push(e),
+            }
+        }
+        if errors.is_empty() { Ok(written) } else { Err(errors.join("; ")) }
     }
 
     /// The clock.

@@ -140,7 +140,9 @@ fn a_pile_at_rest_is_all_dead_zone() {
         ),
     );
     let f_m = series(&sim, "pile_F_m");
-    assert!(f_m[0].1 < 0.5, "falling at first: F_m = {}", f_m[0].1);
+    // At t = 0 the pile is released from rest, all of it below the rest speed.
+    assert_eq!((f_m[0].0, f_m[0].1), (0.0, 1.0), "released at rest");
+    assert!(f_m[1].1 < 0.5, "falling at first: F_m = {}", f_m[1].1);
     assert_eq!(f_m.last().unwrap().1, 1.0, "at rest in the zone: F_m = 1");
     let mut sim = sim;
     let files = sim.finish("pile").unwrap();

@@ -56,7 +56,7 @@ fn recording_holds_particles_bonds_walls_and_series() {
     } // dropping the simulation finalises the file
     let (rows, points, ke) = contents(&dir.join("run.rrd"));
     println!("{rows:?}");
-    let frames = 10; // 0.01 s at 1e-3 s
+    let frames = 11; // t = 0, then 0.01 s at 1e-3 s
     assert_eq!(rows.get("/world/particles"), Some(&frames));
     assert_eq!(points, vec![11 + 3; frames], "every particle in every frame");
     assert_eq!(rows.get("/world/bonds"), Some(&frames));

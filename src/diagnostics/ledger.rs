@@ -1,11 +1,13 @@
 //! The energy ledger of a whole scene: what it holds (kinetic, gravitational potential,
 //! elastic in contacts and bonds), what it has lost (contact dashpots, friction, rolling
-//! friction, global damping, broken bonds) and the work put in (constant loads, driven
-//! particles, moving walls). The closure error is
-//! E_kin + E_pot + E_elastic + losses − input − (the same at the first sample).
+//! friction, global damping, broken bonds), the work put in (constant loads, driven
+//! particles, moving walls) and what particles spawned after the start brought in (their
+//! kinetic and potential energy as they enter). The closure error is
+//! E_kin + E_pot + E_elastic + losses − input − entered − (the same at the first sample).
 //!
 //! The losses are integrated every step by [`accumulate_energy_ledger`] from the contacts
-//! as the force stages left them; the stored energies are evaluated at each sample.
+//! as the force stages left them, the entering energy by [`count_entered_energy`]; the
+//! stored energies are evaluated at each sample.
 
 use super::{Column, Diagnostic};
 use crate::bond::{elastic_energy, Bond, BondState, BondTypes, BrokenBonds};
@@ -33,6 +35,30 @@ pub struct LedgerTotals {
     pub global_damping: f64,
     /// Work of constant loads, driven particles and moving walls.
     pub input: f64,
+    /// Kinetic and potential energy of the particles spawned after the start, as they entered.
+    pub entered: f64,
+    /// Particles accounted for (ids below this), once the ledger has started.
+    counted: Option<u32>,
+}
+
+/// Adds the energy of the particles spawned since the last call to [`LedgerTotals::entered`]
+/// (every step, after it, and in the sampling pass). The particles there at the first call
+/// are the ledger's reference, not an entry. Measured at the end of the entering step: in
+/// free flight velocity Verlet keeps kinetic plus potential energy exactly.
+pub fn count_entered_energy(world: &mut World) {
+    let g = world.resource::<SolverParams>().gravity;
+    let counted = world.resource::<LedgerTotals>().counted;
+    let mut q = world.query_filtered::<(&ParticleId, &Position, &Velocity, &AngularVelocity, &Mass, &MomentOfInertia, &Motion), With<Particle>>();
+    let (mut entered, mut count) = (0.0, 0u32);
+    for (id, x, v, w, m, inertia, motion) in q.iter(world) {
+        count += 1;
+        if counted.is_some_and(|seen| id.0 >= seen) && *motion == Motion::Free {
+            entered += super::energy::mechanical_energy(m.0, inertia.0, x.0, v.0, w.0, g);
+        }
+    }
+    let mut totals = world.resource_mut::<LedgerTotals>();
+    totals.entered += entered;
+    totals.counted = Some(count);
 }
 
 /// Per-particle state the ledger reads, by id.
@@ -262,7 +288,7 @@ pub struct EnergyLedger {
 
 impl Diagnostic for EnergyLedger {
     fn columns(&self) -> Vec<Column> {
-        let mut c: Vec<Column> = ["kinetic", "potential", "contact_elastic", "bond_elastic", "damping", "friction", "rolling", "global_damping", "broken_bonds", "input", "closure_error"]
+        let mut c: Vec<Column> = ["kinetic", "potential", "contact_elastic", "bond_elastic", "damping", "friction", "rolling", "global_damping", "broken_bonds", "input", "entered", "closure_error"]
             .iter()
             .map(|n| Column::new(format!("energy_{n}"), "J"))
             .collect();
@@ -276,11 +302,11 @@ impl Diagnostic for EnergyLedger {
         let t = world.get_resource::<LedgerTotals>().copied().unwrap_or_default();
         let held = kinetic + potential + contact + bond;
         let lost = t.damping + t.friction + t.rolling + t.global_damping + broken;
-        let total = held + lost - t.input;
+        let total = held + lost - t.input - t.entered;
         let start = *self.start.get_or_insert(total);
         // The scale of the closure: the largest energy that has been in play so far.
         self.scale = self.scale.max(kinetic + contact + bond + lost + t.input.abs());
         let error = total - start;
-        vec![kinetic, potential, contact, bond, t.damping, t.friction, t.rolling, t.global_damping, broken, t.input, error, error / self.scale.max(f64::MIN_POSITIVE)]
+        vec![kinetic, potential, contact, bond, t.damping, t.friction, t.rolling, t.global_damping, broken, t.input, t.entered, error, error / self.scale.max(f64::MIN_POSITIVE)]
     }
 }

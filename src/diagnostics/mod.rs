@@ -22,9 +22,10 @@ use crate::bond::{BondState, BondTypes, BrokenBonds};
 use crate::broad_phase::NeighborList;
 use crate::components::*;
 use crate::contact::PairContacts;
+use crate::output::WriteFailure;
 use crate::plugin::Plugin;
 use crate::scenario::{OutputSpec, Scene, SeriesSpec};
-use crate::schedule::StepSet;
+use crate::schedule::{stepping, SamplingOnly, StepSet};
 use crate::solver::{Clock, SolverParams};
 use crate::wall::WallContacts;
 use bevy_ecs::prelude::*;
@@ -244,16 +245,19 @@ fn build_diagnostic(spec: &SeriesSpec, scene: &Scene) -> Result<Box<dyn Diagnost
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct SeriesSlot(usize);
 
-fn sample_due(clock: Res<Clock>, table: Res<SeriesTable>) -> bool {
-    clock.step % table.interval_steps == 0
+/// Every interval; in the sampling pass (t = 0, the end of a run), unless this step has
+/// its row already.
+fn sample_due(clock: Res<Clock>, table: Res<SeriesTable>, sampling: Option<Res<SamplingOnly>>) -> bool {
+    match sampling {
+        Some(_) => table.sampled_step != Some(clock.step),
+        None => clock.step % table.interval_steps == 0,
+    }
 }
 
-fn commit_row(clock: Res<Clock>, mut table: ResMut<SeriesTable>) {
+fn commit_row(clock: Res<Clock>, mut table: ResMut<SeriesTable>, mut failure: ResMut<WriteFailure>) {
     table.current[0] = clock.time;
     if let Err(e) = table.commit(clock.step) {
-        // An output that cannot be written must not kill a long run: say so once, go on.
-        eprintln!("warning: cannot write the series: {e}; the series are switched off");
-        table.interval_steps = u64::MAX;
+        failure.report(e);
     }
 }
 
@@ -318,10 +322,19 @@ impl Plugin for DiagnosticsPlugin {
         schedule.configure_sets(SeriesSlot(count).in_set(StepSet::Diagnostics).after(SeriesSlot(count - 1)));
         if specs.iter().any(|s| matches!(s, SeriesSpec::Energy)) {
             world.init_resource::<ledger::LedgerTotals>();
-            schedule.add_systems(ledger::accumulate_energy_ledger.in_set(StepSet::Diagnostics).before(SeriesSlot(0)));
+            // Losses and input accrue over a step; entering particles are counted in the
+            // sampling pass too (at t = 0 it sets which particles are the reference).
+            let ledger = (ledger::accumulate_energy_ledger.run_if(stepping), ledger::count_entered_energy).chain();
+            schedule.add_systems(ledger.in_set(StepSet::Diagnostics).before(SeriesSlot(0)));
         }
         schedule.add_systems(commit_row.run_if(sample_due).in_set(SeriesSlot(count)));
         world.insert_resource(table);
         Ok(())
+    }
+    fn open_outputs(&self, world: &mut World) -> Result<(), String> {
+        world.resource_mut::<SeriesTable>().open()
+    }
+    fn finish_outputs(&self, world: &mut World, scenario: &str) -> Result<Vec<std::path::PathBuf>, String> {
+        world.resource_mut::<SeriesTable>().finish(scenario)
     }
 }

@@ -3,8 +3,9 @@
 
 use bevy_ecs::prelude::*;
 use serde::Serialize;
-use std::io::Write;
-use std::path::PathBuf;
+use std::fs::File;
+use std::io::{Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
 
 /// One column: a name and its unit ("" for a ratio or a count).
 #[derive(Clone, Debug, PartialEq)]
@@ -98,14 +99,51 @@ pub struct SeriesTable {
     /// Step of the last completed row.
     pub sampled_step: Option<u64>,
     csv: PathBuf,
-    writer: Option<std::io::BufWriter<std::fs::File>>,
+    /// The files, once [`SeriesTable::open`] created them.
+    files: Option<OpenFiles>,
     /// Folder for PNG plots, if asked for.
     pub plot_dir: Option<PathBuf>,
 }
 
+/// The CSV and the summary file of a table whose outputs are open.
+struct OpenFiles {
+    csv: CsvFile,
+    /// Written by [`SeriesTable::finish`] (`None` once written).
+    summary: Option<File>,
+}
+
+/// A CSV file written one complete row at a time.
+struct CsvFile {
+    file: File,
+    /// Bytes up to the end of the last complete row.
+    length: u64,
+}
+
+impl CsvFile {
+    /// Appends one line; if the write fails, cuts the file back to the previous line's end
+    /// (a disk that filled up mid-row leaves no partial row behind).
+    fn append(&mut self, line: &str) -> std::io::Result<()> {
+        match self.file.write_all(line.as_bytes()) {
+            Ok(()) => {
+                self.length += line.len() as u64;
+                Ok(())
+            }
+            Err(e) => {
+                // Not possible on a device (/dev/full); then nothing was written either.
+                let _ = self.file.set_len(self.length).and_then(|()| self.file.seek(SeekFrom::Start(self.length)));
+                Err(e)
+            }
+        }
+    }
+}
+
+/// `cannot write PATH: ERROR`.
+fn cannot(what: &str, path: &Path, e: impl std::fmt::Display) -> String {
+    format!("cannot {what} {}: {e}", path.display())
+}
+
 impl SeriesTable {
-    /// An empty table writing `csv` (opened at the first row, so `flexdem check` never
-    /// touches an earlier run's output).
+    /// An empty table for `csv`; nothing is written before [`SeriesTable::open`].
     pub fn new(csv: PathBuf, interval_steps: u64) -> Self {
         Self {
             columns: vec![Column::new("time", "s")],
@@ -114,9 +152,33 @@ impl SeriesTable {
             interval_steps: interval_steps.max(1),
             sampled_step: None,
             csv,
-            writer: None,
+            files: None,
             plot_dir: None,
         }
+    }
+
+    /// The summary file, `<csv stem>.summary.ron` beside the CSV.
+    pub fn summary_path(&self) -> PathBuf {
+        self.csv.with_extension("summary.ron")
+    }
+
+    /// Creates the run folder, the CSV with its header, the summary file (written at the
+    /// end) and the plot folder. An error names the path that cannot be written.
+    pub fn open(&mut self) -> Result<(), String> {
+        if let Some(dir) = self.csv.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| cannot("create the output folder", dir, e))?;
+        }
+        let file = File::create(&self.csv).map_err(|e| cannot("create", &self.csv, e))?;
+        let mut csv = CsvFile { file, length: 0 };
+        let header = self.columns.iter().map(Column::header).collect::<Vec<_>>().join(",") + "\n";
+        csv.append(&header).map_err(|e| cannot("write", &self.csv, e))?;
+        let summary_path = self.summary_path();
+        let summary = File::create(&summary_path).map_err(|e| cannot("create", &summary_path, e))?;
+        if let Some(dir) = &self.plot_dir {
+            std::fs::create_dir_all(dir).map_err(|e| cannot("create the plot folder", dir, e))?;
+        }
+        self.files = Some(OpenFiles { csv, summary: Some(summary) });
+        Ok(())
     }
 
     /// Appends columns; returns the index of the first.
@@ -137,23 +199,17 @@ impl SeriesTable {
         self.rows.iter().map(|r| (r[0], r[column])).collect()
     }
 
-    /// Completes the current row: keeps it and writes it to the CSV.
-    pub fn commit(&mut self, step: u64) -> std::io::Result<()> {
+    /// Completes the current row: writes it to the CSV (if open) and keeps it. A row that
+    /// cannot be written is not kept either, so the summary tells what the CSV holds.
+    pub fn commit(&mut self, step: u64) -> Result<(), String> {
+        if let Some(files) = &mut self.files {
+            // One unbuffered write per row: the file is readable, row by row, during a run.
+            let cells: Vec<String> = self.current.iter().map(|v| format!("{v:.9e}")).collect();
+            files.csv.append(&(cells.join(",") + "\n")).map_err(|e| cannot("write", &self.csv, e))?;
+        }
         self.rows.push(self.current.clone());
         self.sampled_step = Some(step);
-        if self.writer.is_none() {
-            if let Some(dir) = self.csv.parent() {
-                std::fs::create_dir_all(dir)?;
-            }
-            let mut w = std::io::BufWriter::new(std::fs::File::create(&self.csv)?);
-            writeln!(w, "{}", self.columns.iter().map(Column::header).collect::<Vec<_>>().join(","))?;
-            self.writer = Some(w);
-        }
-        let w = self.writer.as_mut().expect("opened above");
-        let cells: Vec<String> = self.current.iter().map(|v| format!("{v:.9e}")).collect();
-        writeln!(w, "{}", cells.join(","))?;
-        // One row per sampling interval: flushing each keeps the file readable during a run.
-        w.flush()
+        Ok(())
     }
 
     /// Peak of every column but time.
@@ -179,16 +235,13 @@ impl SeriesTable {
             .collect()
     }
 
-    /// Flushes the CSV and writes the summary (`<csv stem>.summary.ron`) and the plots.
+    /// Writes the summary and the plots (the CSV is complete row by row); returns the files
+    /// written, the CSV first. Does nothing for a table that was never opened.
     pub fn finish(&mut self, scenario: &str) -> Result<Vec<PathBuf>, String> {
-        let mut written = Vec::new();
-        if let Some(w) = self.writer.as_mut() {
-            w.flush().map_err(|e| format!("cannot write {}: {e}", self.csv.display()))?;
-            written.push(self.csv.clone());
-        }
-        if self.rows.is_empty() {
-            return Ok(written);
-        }
+        let Some(mut summary_file) = self.files.as_mut().and_then(|f| f.summary.take()) else {
+            return Ok(Vec::new());
+        };
+        let mut written = vec![self.csv.clone()];
         #[derive(Serialize)]
         struct Summary<'a> {
             scenario: &'a str,
@@ -199,11 +252,10 @@ impl SeriesTable {
         let end_time = self.rows.last().map_or(0.0, |r| r[0]);
         let summary = Summary { scenario, samples: self.rows.len(), end_time, series: self.peaks() };
         let text = ron::ser::to_string_pretty(&summary, ron::ser::PrettyConfig::default()).map_err(|e| e.to_string())?;
-        let path = self.csv.with_extension("summary.ron");
-        std::fs::write(&path, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        let path = self.summary_path();
+        summary_file.write_all((text + "\n").as_bytes()).map_err(|e| cannot("write", &path, e))?;
         written.push(path);
         if let Some(dir) = &self.plot_dir {
-            std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
             for (c, col) in self.columns.iter().enumerate().skip(1) {
                 let file: String = col.name.chars().map(|c| if c.is_alphanumeric() || c == '_' || c == '-' { c } else { '_' }).collect();
                 let path = dir.join(format!("{file}.png"));

@@ -60,7 +60,7 @@ pub fn watch_energy(world: &mut World) {
             continue;
         }
         if id.0 >= seen {
-            entered += 0.5 * m.0 * v.0.length_squared() + 0.5 * i.0 * w.0.length_squared() - m.0 * g.dot(x.0);
+            entered += crate::diagnostics::energy::mechanical_energy(m.0, i.0, x.0, v.0, w.0, g);
         }
         if v.0.length_squared() > fastest.2.length_squared() {
             fastest = (id.0, x.0, v.0);

@@ -10,6 +10,10 @@
 //!   and shown as yellow points at their centre in `world/broken_bonds`;
 //! - `world/walls/<name>`: wall geometry (static; moving walls are logged every frame);
 //! - `series/*`: kinetic energies, contact counts and the largest bond tension, as scalars.
+//!
+//! The stream is built in memory; the file is created by [`Plugin::open_outputs`] (never
+//! by `flexdem check`), flushed after every frame (a write that fails stops the run) and
+//! closed by [`Plugin::finish_outputs`], which writes its footer.
 
 mod colors;
 mod layout;
@@ -17,19 +21,25 @@ mod layout;
 use crate::bond::{Bond, BondState, BrokenBonds};
 use crate::components::*;
 use crate::diagnostics::{bond_sample, global_sample, SeriesTable};
+use crate::output::WriteFailure;
 use crate::plugin::Plugin;
 use crate::scenario::{OutputSpec, Scene};
-use crate::schedule::StepSet;
+use crate::schedule::{SamplingOnly, StepSet};
 use crate::solver::{Clock, SolverParams};
 use crate::wall::{Wall, WallOffset, WallShape};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 
-/// The open recording and its frame interval.
+/// The recording and its frame interval.
 #[derive(Resource)]
 pub struct Recorder {
     rec: rerun::RecordingStream,
+    /// The `.rrd` file, and whether the stream writes to it yet.
+    path: std::path::PathBuf,
+    opened: bool,
     interval_steps: u64,
+    /// Step of the last frame logged.
+    last_frame: Option<u64>,
     half_size: f64,
     max_speed: Option<f64>,
     max_tension: Option<f64>,
@@ -123,23 +133,31 @@ fn log_frame(world: &mut World) -> rerun::RecordingStreamResult<()> {
     Ok(())
 }
 
-/// Logs a frame when the interval has elapsed (and the first frame at step 0).
+/// Logs a frame when the interval has elapsed, and in the sampling pass (t = 0, the end
+/// of a run) unless this step has its frame already; then flushes it to the file, so that a
+/// write that failed (disk full) is reported at once.
 pub fn record_frame(world: &mut World) {
     let step = world.resource::<Clock>().step;
-    let every = world.resource::<Recorder>().interval_steps;
-    if step % every != 0 {
+    let sampling = world.contains_resource::<SamplingOnly>();
+    let recorder = world.resource::<Recorder>();
+    let due = if sampling { recorder.last_frame != Some(step) } else { step % recorder.interval_steps == 0 };
+    if !due {
         return;
     }
-    if let Err(e) = log_frame(world) {
-        eprintln!("warning: the recording failed ({e}); it is switched off");
-        world.resource_mut::<Recorder>().interval_steps = u64::MAX;
+    world.resource_mut::<Recorder>().last_frame = Some(step);
+    let recorder = world.resource::<Recorder>();
+    let (rec, opened) = (recorder.rec.clone(), recorder.opened);
+    let result = log_frame(world).map_err(|e| e.to_string()).and_then(|()| if opened { rec.flush_blocking().map_err(|e| e.to_string()) } else { Ok(()) });
+    if let Err(e) = result {
+        let message = format!("cannot write the recording {}: {e}", world.resource::<Recorder>().path.display());
+        world.resource_mut::<WriteFailure>().report(message);
     }
 }
 
 /// Logs every column of the series row sampled in this step, at the sample's time.
-pub fn record_series(clock: Res<Clock>, table: Option<Res<SeriesTable>>, recorder: Res<Recorder>) {
+pub fn record_series(clock: Res<Clock>, table: Option<Res<SeriesTable>>, recorder: Res<Recorder>, mut failure: ResMut<WriteFailure>) {
     let Some(table) = table else { return };
-    if table.sampled_step != Some(clock.step) || recorder.interval_steps == u64::MAX {
+    if table.sampled_step != Some(clock.step) {
         return;
     }
     let row = table.rows.last().expect("a row was just sampled");
@@ -149,7 +167,7 @@ pub fn record_series(clock: Res<Clock>, table: Option<Res<SeriesTable>>, recorde
         if value.is_finite()
             && let Err(e) = recorder.rec.log(format!("series/{}", column.header()), &rerun::Scalars::single(*value))
         {
-            eprintln!("warning: cannot record the series ({e})");
+            failure.report(format!("cannot record the series in {}: {e}", recorder.path.display()));
         }
     }
 }
@@ -176,11 +194,8 @@ impl Plugin for RecordPlugin {
         let Some((file, interval, max_speed, max_tension)) = rrd_output(scene) else {
             return Ok(());
         };
-        let path = scene.out_dir.join(&file);
-        std::fs::create_dir_all(&scene.out_dir).map_err(|e| format!("cannot create {}: {e}", scene.out_dir.display()))?;
-        let rec = rerun::RecordingStreamBuilder::new("flexdem")
-            .save(&path)
-            .map_err(|e| format!("cannot open the recording {}: {e}", path.display()))?;
+        // In memory until the file is opened: `flexdem check` builds it too.
+        let rec = rerun::RecordingStreamBuilder::new("flexdem").buffered().map_err(|e| format!("cannot start the recording: {e}"))?;
         rec.set_log_time_enabled(false);
         rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP()).map_err(|e| e.to_string())?;
         // The series are known once the diagnostics plugin (built before this one) has run.
@@ -197,20 +212,37 @@ impl Plugin for RecordPlugin {
         let half_size = if lo.x.is_finite() { (hi - lo).max_element().max(1.0) } else { 1.0 };
         let dt = world.resource::<SolverParams>().dt;
         let interval_steps = ((interval / dt).round() as u64).max(1);
-        world.insert_resource(Recorder { rec: rec.clone(), interval_steps, half_size, max_speed, max_tension });
-        // Walls exist once their plugin has run; log the static ones on the first frame.
-        let walls_once = log_static_walls.run_if(|c: Res<Clock>| c.step == 1);
-        schedule.add_systems((walls_once, record_frame, record_series).chain().in_set(StepSet::Record));
+        // The wall plugin, built before this one, has spawned the walls.
+        log_walls(&rec, world, half_size, false).map_err(|e| format!("cannot record the walls: {e}"))?;
+        let path = scene.out_dir.join(&file);
+        world.insert_resource(Recorder { rec, path, opened: false, interval_steps, last_frame: None, half_size, max_speed, max_tension });
+        // Until the recording is closed (finish_outputs takes it).
+        let open = resource_exists::<Recorder>;
+        schedule.add_systems((record_frame, record_series).chain().run_if(open).in_set(StepSet::Record));
         Ok(())
     }
-}
 
-fn log_static_walls(world: &mut World) {
-    let (rec, half_size) = {
-        let r = world.resource::<Recorder>();
-        (r.rec.clone(), r.half_size)
-    };
-    if let Err(e) = log_walls(&rec, world, half_size, false) {
-        eprintln!("warning: cannot record the walls: {e}");
+    fn open_outputs(&self, world: &mut World) -> Result<(), String> {
+        let mut recorder = world.resource_mut::<Recorder>();
+        if let Some(dir) = recorder.path.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| format!("cannot create the output folder {}: {e}", dir.display()))?;
+        }
+        // What was logged in memory so far goes to the file first.
+        recorder.rec.save(&recorder.path).map_err(|e| format!("cannot create the recording {}: {e}", recorder.path.display()))?;
+        recorder.opened = true;
+        Ok(())
+    }
+
+    fn finish_outputs(&self, world: &mut World, _scenario: &str) -> Result<Vec<std::path::PathBuf>, String> {
+        let Some(recorder) = world.remove_resource::<Recorder>() else { return Ok(Vec::new()) };
+        if !recorder.opened {
+            return Ok(Vec::new());
+        }
+        let flushed = recorder.rec.flush_blocking();
+        // Dropping the last handle ends the stream: the file gets its footer.
+        let Recorder { rec, path, .. } = recorder;
+        drop(rec);
+        flushed.map_err(|e| format!("cannot write the recording {}: {e}", path.display()))?;
+        Ok(vec![path])
     }
 }
