@@ -1,7 +1,8 @@
 //! The energy ledger closes: kinetic + potential + elastic + losses − input stays at its
 //! first value within 1 % of the energy in play, on a scene that bounces, collides, slides
-//! and rolls (every loss mechanism active), and on a swinging bonded net. Oblique
-//! frictional impacts do not close yet (an ignored test says why).
+//! and rolls (every loss mechanism active), on a swinging bonded net, and across a batch
+//! of particles spawned mid-run (their energy at entry is an input). Oblique frictional
+//! impacts do not close yet (an ignored test says why).
 
 mod common;
 use flexdem::diagnostics::SeriesTable;
@@ -79,5 +80,33 @@ fn ledger_closes_on_a_swinging_bonded_net() {
     let (worst, last) = closure(&sim, &["energy_bond_elastic_J", "energy_kinetic_J", "energy_potential_J"]);
     println!("worst closure {worst:.2e}; bond elastic {:.4e} J, kinetic {:.4e} J, potential {:.4e} J", last[0], last[1], last[2]);
     assert!(last[0] > 0.0, "the net stretches");
+    assert!(worst < 0.01, "the ledger does not close: {worst:.3e}");
+}
+
+/// Two spheres bounce from t = 0; at t = 0.05 s a second generator drops four more, thrown
+/// down at 3 m/s from 0.3 m. Their entry brings ½ m v² + m g z each into the scene (exact
+/// in free flight: velocity Verlet keeps kinetic plus potential energy there), which the
+/// ledger counts as entered; it closes within 1 % across the entry and the impacts that
+/// follow. Before, the closure jumped by the batch's energy (≈ 40 % of the energy in play).
+#[test]
+fn ledger_closes_across_a_batch_spawned_mid_run() {
+    let sim = run(
+        "(name: \"batch\", solver: (dt: RayleighFraction(0.05), duration: 0.3, gravity: (0, 0, -9.81)),
+          materials: [(name: \"rock\", density: 2500, shear_modulus: 1e8, poisson: 0.25)],
+          interactions: [(between: (\"rock\", \"rock\"), friction: 0.3, restitution: 0.5)],
+          generators: [
+            (name: \"first\", material: \"rock\", layout: List([(position: (0, 0, 0.3), radius: 0.05), (position: (0.5, 0, 0.2), radius: 0.05)])),
+            (name: \"batch\", material: \"rock\", start_time: 0.05, velocity: (0, 0, -3),
+             layout: Lattice(radius: 0.05, origin: (1, 0, 0.3), spacing: (0.2, 0.2, 0.2), count: (2, 2, 1))),
+          ],
+          walls: [(name: \"floor\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))],
+          outputs: [Csv(file: \"b.csv\", interval: 0.005, series: [Energy])])",
+    );
+    let (worst, last) = closure(&sim, &["energy_entered_J", "energy_damping_J"]);
+    let m = 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.05f64.powi(3);
+    let entered = 4.0 * (0.5 * m * 9.0 + m * 9.81 * 0.3);
+    println!("worst closure {worst:.2e}; entered {:.6} J (expected {entered:.6} J), damping {:.4} J", last[0], last[1]);
+    assert!((last[0] / entered - 1.0).abs() < 1e-9, "entered {} J, expected {entered} J", last[0]);
+    assert!(last[1] > 0.1 * entered, "the batch hits the floor and loses energy");
     assert!(worst < 0.01, "the ledger does not close: {worst:.3e}");
 }

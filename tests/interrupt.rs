@@ -1,0 +1,113 @@
+//! SIGINT (Ctrl-C) and SIGTERM stop a run at the end of its current step with complete
+//! outputs: the CSV ends on a whole row at the step it stopped after, the summary and the
+//! plots are written, the recording is closed (its stream footer is there, every message
+//! decodes), and the exit code is 128 + the signal (130, 143).
+#![cfg(feature = "record")]
+
+mod common;
+use flexdem::diagnostics::SeriesCsv;
+use rerun::external::re_log_encoding::{Decodable, DecoderApp, StreamFooter};
+use rerun::log::{Chunk, LogMsg};
+use std::io::{BufRead, Read};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+/// Spheres on a floor for far longer than the test waits, sampled and recorded every 1 ms.
+const SCENE: &str = "(name: \"interrupt\", solver: (dt: Fixed(1e-5), duration: 1000, gravity: (0, 0, -9.81)),
+  materials: [(name: \"rock\", density: 2500, shear_modulus: 1e8, poisson: 0.25)],
+  interactions: [(between: (\"rock\", \"rock\"), friction: 0.3, restitution: 0.5)],
+  generators: [(name: \"balls\", material: \"rock\", velocity: (1, 0, 0),
+                layout: Lattice(radius: 0.05, origin: (0, 0, 0.2), spacing: (0.11, 0.11, 0.11), count: (3, 3, 3)))],
+  walls: [(name: \"floor\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))],
+  outputs: [Csv(file: \"series.csv\", interval: 0.001), Plots(dir: \"plots\"), Rrd(file: \"run.rrd\", interval: 0.001)])";
+
+/// Starts a run, sends `signal` once it has printed its start line and run a little;
+/// returns the exit code, the whole stderr and the run folder.
+fn interrupted_run(name: &str, signal: i32) -> (Option<i32>, String, PathBuf) {
+    let dir = std::env::temp_dir().join(format!("flexdem-interrupt-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("scene.ron");
+    std::fs::write(&scene, SCENE).unwrap();
+    let out = dir.join("run");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_flexdem"))
+        .args(["run", scene.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stderr = std::io::BufReader::new(child.stderr.take().unwrap());
+    let mut text = String::new();
+    while !text.contains("particles, dt") {
+        assert!(stderr.read_line(&mut text).unwrap() > 0, "the run ended before starting:\n{text}");
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    // SAFETY: a plain kill(2) of our own child.
+    assert_eq!(unsafe { libc::kill(child.id() as i32, signal) }, 0);
+    stderr.read_to_string(&mut text).unwrap();
+    let status = child.wait().unwrap();
+    assert!(!text.contains("panicked"), "{text}");
+    (status.code(), text, out)
+}
+
+/// The `t = …` of "stopped by SIGNAL after step N (t = …)".
+fn stop_time(stderr: &str) -> f64 {
+    let line = stderr.lines().find(|l| l.starts_with("stopped by")).unwrap_or_else(|| panic!("no stop message:\n{stderr}"));
+    line.split("(t = ").nth(1).and_then(|s| s.split(' ').next()).and_then(|s| s.parse().ok()).unwrap_or_else(|| panic!("{line}"))
+}
+
+/// Particle frames of a recording, after checking that it was closed (its stream footer
+/// ends the file) and that every message decodes.
+fn recorded_frames(path: &Path) -> usize {
+    let bytes = std::fs::read(path).unwrap();
+    let footer = &bytes[bytes.len() - StreamFooter::ENCODED_SIZE_BYTES..];
+    assert!(StreamFooter::from_rrd_bytes(footer).is_ok(), "the recording has no stream footer: it was not closed");
+    let mut frames = 0;
+    for msg in DecoderApp::decode_eager(std::io::BufReader::new(&bytes[..])).unwrap() {
+        let LogMsg::ArrowMsg(_, arrow) = msg.expect("every message decodes") else { continue };
+        let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
+        if chunk.entity_path().to_string() == "/world/particles" {
+            frames += chunk.num_rows();
+        }
+    }
+    frames
+}
+
+/// Everything a stopped run must leave: its last row at the stop, as many frames as rows
+/// (same interval, both at t = 0 and at the stop), a summary, the plots.
+fn assert_complete_outputs(stderr: &str, out: &Path) {
+    let csv_path = out.join("series.csv");
+    let text = std::fs::read_to_string(&csv_path).unwrap();
+    assert!(text.ends_with('\n'), "the CSV ends on a complete row");
+    let csv = SeriesCsv::read(&csv_path).unwrap();
+    let (first, last) = (csv.rows[0][0], csv.rows.last().unwrap()[0]);
+    let stopped = stop_time(stderr);
+    println!("{} rows from t = {first} to {last} s, stopped at {stopped} s", csv.rows.len());
+    assert_eq!(first, 0.0);
+    assert!(csv.rows.len() >= 3, "the run went on for a while: {} rows", csv.rows.len());
+    assert!((last - stopped).abs() <= 1e-6 * stopped, "the last row is the state it stopped in: {last} vs {stopped}");
+    let summary = std::fs::read_to_string(out.join("series.summary.ron")).unwrap();
+    assert!(summary.contains(&format!("samples: {},", csv.rows.len())), "{summary}");
+    let png = std::fs::read(out.join("plots/kinetic_translational.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    assert_eq!(recorded_frames(&out.join("run.rrd")), csv.rows.len(), "one frame per row");
+    for file in ["series.csv", "series.summary.ron", "run.rrd"] {
+        assert!(stderr.contains(&format!("wrote {}", out.join(file).display())), "it says it wrote {file}:\n{stderr}");
+    }
+}
+
+#[test]
+fn sigint_stops_the_run_with_complete_outputs_and_exit_130() {
+    let (code, stderr, out) = interrupted_run("int", libc::SIGINT);
+    println!("{stderr}");
+    assert_eq!(code, Some(130), "{stderr}");
+    assert_complete_outputs(&stderr, &out);
+}
+
+#[test]
+fn sigterm_stops_the_run_with_complete_outputs_and_exit_143() {
+    let (code, stderr, out) = interrupted_run("term", libc::SIGTERM);
+    println!("{stderr}");
+    assert_eq!(code, Some(143), "{stderr}");
+    assert_complete_outputs(&stderr, &out);
+}
