@@ -87,7 +87,7 @@ fn ledger_closes_on_a_swinging_bonded_net() {
 /// down at 3 m/s from 0.3 m. Their entry brings ½ m v² + m g z each into the scene (exact
 /// in free flight: velocity Verlet keeps kinetic plus potential energy there), which the
 /// ledger counts as entered; it closes within 1 % across the entry and the impacts that
-/// follow. Before, the closure jumped by the batch's energy (≈ 40 % of the energy in play).
+/// follow. Before, the closure jumped by the batch's energy (to 1.6 times the energy in play).
 #[test]
 fn ledger_closes_across_a_batch_spawned_mid_run() {
     let sim = run(
@@ -102,11 +102,13 @@ fn ledger_closes_across_a_batch_spawned_mid_run() {
           walls: [(name: \"floor\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))],
           outputs: [Csv(file: \"b.csv\", interval: 0.005, series: [Energy])])",
     );
-    let (worst, last) = closure(&sim, &["energy_entered_J", "energy_damping_J"]);
+    let (worst, _) = closure(&sim, &[]);
+    println!("worst closure {worst:.2e}");
+    assert!(worst < 0.01, "the ledger does not close: {worst:.3e}");
+    let (_, last) = closure(&sim, &["energy_entered_J", "energy_damping_J"]);
     let m = 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.05f64.powi(3);
     let entered = 4.0 * (0.5 * m * 9.0 + m * 9.81 * 0.3);
-    println!("worst closure {worst:.2e}; entered {:.6} J (expected {entered:.6} J), damping {:.4} J", last[0], last[1]);
+    println!("entered {:.6} J (expected {entered:.6} J), damping {:.4} J", last[0], last[1]);
     assert!((last[0] / entered - 1.0).abs() < 1e-9, "entered {} J, expected {entered} J", last[0]);
     assert!(last[1] > 0.1 * entered, "the batch hits the floor and loses energy");
-    assert!(worst < 0.01, "the ledger does not close: {worst:.3e}");
 }
