@@ -8,7 +8,8 @@ use common::*;
 #[test]
 fn large_sphere_among_small_ones_finds_every_contact() {
     let mut sim = sim(
-        "(name: \"mixed\", solver: (dt: RayleighFraction(0.2), duration: 0.01, gravity: (0, 0, -9.81)),
+        // The large sphere starts 1 cm deep in the bed, on purpose: contacts from step 1.
+        "(name: \"mixed\", solver: (dt: RayleighFraction(0.2), duration: 0.01, gravity: (0, 0, -9.81), overlap_tolerance: 1.1),
           materials: [(name: \"m\", density: 2500, youngs_modulus: 1e8, poisson: 0.25)],
           interactions: [(between: (\"m\", \"m\"), friction: 0.5, restitution: 0.3)],
           generators: [
