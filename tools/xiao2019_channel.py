@@ -7,6 +7,9 @@ the banks leaning out 0.5 m per metre of height (15 m apart 5 m above the floor)
 run on along the flat floor to x = 25 m; the flat floor itself is the scenario's plane z = 0.
 Each bank is one plane on the slope and one on the flat: both contain the line through the
 toe corner leaning out as the bank does, so they meet without a gap.
+
+Every triangle is wound (right-hand rule) so that its normal points into the channel: a
+mesh wall is one-sided, and flexdem takes its side from the winding.
 """
 import math, pathlib
 
@@ -18,12 +21,18 @@ h = 5.0  # bank height above the floor, m
 def quad(a, b, c, d):
     return [(a, b, c), (a, c, d)]
 
+def reversed_quad(a, b, c, d):
+    """The same two triangles, wound the other way."""
+    return [(a, c, b), (a, d, c)]
+
 tris = quad((x_top, -5, z_top), (0, -5, 0), (0, 5, 0), (x_top, 5, z_top))  # slope floor
 for s in (-1, 1):
     floor_top, floor_toe, floor_end = (x_top, 5 * s, z_top), (0, 5 * s, 0), (x_end, 5 * s, 0)
     up = lambda p: (p[0], p[1] + 0.5 * h * s, p[2] + h)
-    tris += quad(floor_top, floor_toe, up(floor_toe), up(floor_top))  # bank on the slope
-    tris += quad(floor_toe, floor_end, up(floor_end), up(floor_toe))  # bank on the flat
+    # Wound as the slope floor on the +y bank, which faces -y; the -y bank must face +y.
+    wind = quad if s > 0 else reversed_quad
+    tris += wind(floor_top, floor_toe, up(floor_toe), up(floor_top))  # bank on the slope
+    tris += wind(floor_toe, floor_end, up(floor_end), up(floor_toe))  # bank on the flat
 
 def normal(t):
     (ax, ay, az), (bx, by, bz), (cx, cy, cz) = t

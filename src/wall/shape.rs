@@ -15,9 +15,12 @@ pub struct TriMesh {
 }
 
 impl TriMesh {
-    /// Welds a triangle soup: vertices closer than 1e-9 of the mesh size become one.
+    /// Welds a triangle soup: vertices closer than 1e-9 of the mesh size become one. A
+    /// non-finite vertex (which the readers refuse) is never merged with another: its
+    /// quantised key would be meaningless.
     pub fn weld(soup: &[[DVec3; 3]]) -> Self {
-        let size = soup.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs().max_element())).max(1e-12);
+        let finite = soup.iter().flatten().filter(|v| v.is_finite());
+        let size = finite.fold(0.0f64, |m, v| m.max(v.abs().max_element())).max(1e-12);
         let quantum = size * 1e-9;
         let mut index: FxHashMap<(i64, i64, i64), u32> = FxHashMap::default();
         let mut vertices = Vec::new();
@@ -25,6 +28,10 @@ impl TriMesh {
             .iter()
             .map(|tri| {
                 tri.map(|v| {
+                    if !v.is_finite() {
+                        vertices.push(v);
+                        return (vertices.len() - 1) as u32;
+                    }
                     let key = ((v.x / quantum).round() as i64, (v.y / quantum).round() as i64, (v.z / quantum).round() as i64);
                     *index.entry(key).or_insert_with(|| {
                         vertices.push(v);
@@ -87,6 +94,23 @@ pub struct Wall {
     pub shape: WallShape,
     /// Prescribed velocity, m/s.
     pub velocity: DVec3,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn welding_never_merges_a_non_finite_vertex() {
+        // NaN and ±∞ would quantise to the key of the origin (or of each other).
+        let (o, x, y) = (DVec3::ZERO, DVec3::X, DVec3::Y);
+        let m = TriMesh::weld(&[[o, x, y], [DVec3::NAN, x, y], [DVec3::INFINITY, x, y], [DVec3::NEG_INFINITY, x, y]]);
+        assert_eq!(m.vertices.len(), 6, "{:?}", m.vertices);
+        assert_eq!(m.triangles[0], [0, 1, 2]);
+        assert!(m.triangles[1..].iter().all(|t| t[0] > 2 && t[1..] == [1, 2]));
+        // An infinite coordinate does not blow up the welding quantum either.
+        assert!(m.vertices[m.triangles[1][0] as usize].is_nan());
+    }
 }
 
 /// Displacement of a wall since t = 0 (updated by the drift), m.
