@@ -212,6 +212,12 @@ fn check(scene: &Scene) -> ExitCode {
         scene.step_count(),
         scene.scenario.solver.duration
     );
+    if !scene.walls.is_empty() {
+        println!("\nwalls (the side facing the particles)");
+        for wall in &scene.walls {
+            println!("  {:<18} {}", wall.name, flexdem::wall::describe_side(&wall.shape));
+        }
+    }
     println!("\nplugins");
     for (name, reason) in &sim.enabled {
         println!("  {name:<18} {reason}");
@@ -291,6 +297,9 @@ fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
     );
     if let Some(list) = sim.world.get_resource::<flexdem::broad_phase::NeighborList>() {
         println!("neighbour list rebuilt {} times (every {:.0} steps on average)", list.generation, clock.step as f64 / list.generation.max(1) as f64);
+    }
+    if let Some(line) = sim.world.get_resource::<flexdem::wall::WallPenetration>().and_then(|p| p.summary()) {
+        println!("{line}");
     }
     ExitCode::SUCCESS
 }

@@ -14,6 +14,8 @@ use std::fmt;
 pub enum RunError {
     /// A particle's state became NaN or infinite.
     NonFinite(BlowupReport),
+    /// A particle went deeper into a wall than `solver.max_wall_penetration`.
+    WallPenetration(crate::wall::penetration::PenetrationReport),
 }
 
 impl fmt::Display for RunError {
@@ -36,6 +38,7 @@ impl fmt::Display for RunError {
                     r.particle, r.step, r.time, r.position.to_array(), r.velocity.to_array(), r.cause
                 )
             }
+            RunError::WallPenetration(r) => write!(f, "{r}"),
         }
     }
 }
@@ -101,6 +104,10 @@ impl Simulation {
     /// Runs one step.
     pub fn step(&mut self) -> Result<(), RunError> {
         self.schedule.run(&mut self.world);
+        // The wall pass runs before the watchdog: a penetration is the earlier, causal event.
+        if let Some(report) = self.world.get_resource::<crate::wall::WallPenetration>().and_then(|p| p.stopped.clone()) {
+            return Err(RunError::WallPenetration(report));
+        }
         let Some(mut report) = self.world.resource::<Blowup>().0.clone() else { return Ok(()) };
         let dt = self.world.resource::<SolverParams>().dt;
         let context = *self.world.resource::<StabilityContext>();

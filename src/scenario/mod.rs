@@ -81,6 +81,21 @@ pub struct Solver {
     /// allocated; default 50 million).
     #[serde(default = "default_max_particles")]
     pub max_particles: u64,
+    /// Wall overlap, as a fraction of the particle's radius, beyond which the run stops
+    /// (default 0.3; see `wall::penetration`).
+    #[serde(default = "default_max_wall_penetration", deserialize_with = "positive")]
+    pub max_wall_penetration: f64,
+    /// Wall overlap fraction beyond which contacts are counted in the run summary (default 0.1).
+    #[serde(default = "default_wall_penetration_warning", deserialize_with = "positive")]
+    pub wall_penetration_warning: f64,
+}
+
+fn default_max_wall_penetration() -> f64 {
+    crate::wall::penetration::DEFAULT_STOP
+}
+
+fn default_wall_penetration_warning() -> f64 {
+    crate::wall::penetration::DEFAULT_WARNING
 }
 
 fn default_max_particles() -> u64 {
@@ -373,7 +388,8 @@ pub enum WallShapeSpec {
         #[serde(deserialize_with = "finite")]
         normal: DVec3,
     },
-    /// Finite rectangle (two-sided): corner `origin`, edges `u` and `v`.
+    /// Finite rectangle: corner `origin`, edges `u` and `v`. One-sided: particles live on the
+    /// side of u × v (right-hand rule), unless `side: Flip`.
     Rectangle {
         /// One corner, m.
         #[serde(deserialize_with = "finite")]
@@ -384,16 +400,24 @@ pub enum WallShapeSpec {
         /// Second edge vector, m (perpendicular to `u`).
         #[serde(deserialize_with = "finite")]
         v: DVec3,
+        /// Which side faces the particles.
+        #[serde(default)]
+        side: WallSide,
     },
-    /// Triangle mesh given inline.
+    /// Triangle mesh given inline. One-sided: particles live on the side of the triangles'
+    /// normals by the right-hand rule over (a, b, c), unless `side: Flip`.
     Mesh {
         /// Vertex positions, m.
         #[serde(deserialize_with = "finite_list")]
         vertices: Vec<DVec3>,
         /// Vertex index triples.
         triangles: Vec<(u32, u32, u32)>,
+        /// Which side faces the particles.
+        #[serde(default)]
+        side: WallSide,
     },
-    /// Triangle mesh from an ASCII or binary STL file, relative to the scenario file.
+    /// Triangle mesh from an ASCII or binary STL file, relative to the scenario file;
+    /// one-sided as `Mesh`, from the facets' winding.
     Stl {
         /// Path of the STL file.
         file: String,
@@ -403,7 +427,20 @@ pub enum WallShapeSpec {
         /// Offset added after scaling, m.
         #[serde(default, deserialize_with = "finite")]
         offset: DVec3,
+        /// Which side faces the particles.
+        #[serde(default)]
+        side: WallSide,
     },
+}
+
+/// Which side of a rectangle or mesh wall faces the particles.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+pub enum WallSide {
+    /// The side of the normal by the right-hand rule: u × v, or each triangle's winding.
+    #[default]
+    Winding,
+    /// The other side.
+    Flip,
 }
 
 /// Outputs of a run.

@@ -3,7 +3,7 @@
 
 use super::bonds::{auto_bond_pairs, bond_time_step, resolve_auto_bonds, resolve_bond_types, AutoBond, ResolvedBondTypes};
 use super::load::{At, Source};
-use super::{Layout, MaterialSpec, Scenario, ScenarioError, TimeStep, WallShapeSpec};
+use super::{Layout, MaterialSpec, Scenario, ScenarioError, TimeStep, WallShapeSpec, WallSide};
 use crate::bond::Bond;
 use crate::components::{AngularVelocity, GroupIndex, ParticleBundle, ParticleId, Velocity};
 use crate::material::{InteractionProps, InteractionTable, Material, MaterialTable};
@@ -476,6 +476,22 @@ fn resolve_materials(specs: &[MaterialSpec], src: &Source) -> Result<MaterialTab
     Ok(MaterialTable { materials })
 }
 
+const WINDING_HINT: &str =
+    "wind every triangle the same way round (a mesh tool's \"re-orient faces coherently\"); `side: Flip` then turns the whole mesh";
+
+/// The mesh facing the chosen side; refused if its triangles face both ways.
+fn sided_mesh(mesh: TriMesh, side: WallSide) -> Result<TriMesh, String> {
+    if let Some((a, b)) = mesh.winding_conflict() {
+        return Err(format!(
+            "triangles {} and {} share an edge but run along it the same way: their faces point to opposite sides, \
+             and a mesh wall holds particles on one side only",
+            a + 1,
+            b + 1
+        ));
+    }
+    Ok(if side == WallSide::Flip { mesh.flipped() } else { mesh })
+}
+
 fn resolve_shape(spec: &WallShapeSpec, src: &Source, base: &Path, w: usize) -> Result<WallShape, ScenarioError> {
     let at = |field: &'static str| [At::Field("walls"), At::Item(w), At::Field("shape"), At::Field(field)];
     Ok(match spec {
@@ -485,7 +501,7 @@ fn resolve_shape(spec: &WallShapeSpec, src: &Source, base: &Path, w: usize) -> R
             }
             WallShape::Plane { point: *point, normal: normal.normalize() }
         }
-        WallShapeSpec::Rectangle { origin, u, v } => {
+        WallShapeSpec::Rectangle { origin, u, v, side } => {
             if u.cross(*v).length() == 0.0 {
                 return Err(src.error_in(&at("u"), "the rectangle edges u and v must not be parallel or zero"));
             }
@@ -494,24 +510,25 @@ fn resolve_shape(spec: &WallShapeSpec, src: &Source, base: &Path, w: usize) -> R
                     .error_in(&at("v"), "the rectangle edges u and v must be perpendicular")
                     .with_hint("for a parallelogram use a Mesh of two triangles"));
             }
-            WallShape::Rectangle { origin: *origin, u: *u, v: *v }
+            // The same rectangle with its edges swapped faces the other way (v × u = −u × v).
+            let (u, v) = if *side == WallSide::Flip { (*v, *u) } else { (*u, *v) };
+            WallShape::Rectangle { origin: *origin, u, v }
         }
-        WallShapeSpec::Mesh { vertices, triangles } => {
+        WallShapeSpec::Mesh { vertices, triangles, side } => {
             let soup: Option<Vec<[DVec3; 3]>> = triangles
                 .iter()
                 .map(|&(a, b, c)| Some([*vertices.get(a as usize)?, *vertices.get(b as usize)?, *vertices.get(c as usize)?]))
                 .collect();
             let soup = soup.ok_or_else(|| src.error_in(&at("triangles"), format!("a triangle refers to a vertex beyond the {} given", vertices.len())))?;
-            WallShape::Mesh(Arc::new(TriMesh::weld(&soup)))
+            WallShape::Mesh(Arc::new(sided_mesh(TriMesh::weld(&soup), *side).map_err(|e| src.error_in(&at("triangles"), e).with_hint(WINDING_HINT))?))
         }
-        WallShapeSpec::Stl { file, scale, offset } => {
+        WallShapeSpec::Stl { file, scale, offset, side } => {
             let path = base.join(file);
             let bytes = std::fs::read(&path)
                 .map_err(|e| src.error_in(&at("file"), format!("cannot read the STL file {}: {e}", path.display())))?;
-            let mut mesh = crate::wall::parse_stl(&bytes).map_err(|e| src.error_in(&at("file"), format!("{}: {e}", path.display())))?;
-            for v in &mut mesh.vertices {
-                *v = *v * *scale + *offset;
-            }
+            let mesh = crate::wall::parse_stl(&bytes).map_err(|e| src.error_in(&at("file"), format!("{}: {e}", path.display())))?;
+            let mesh = sided_mesh(mesh.transformed(*scale, *offset), *side)
+                .map_err(|e| src.error_in(&at("file"), format!("{}: {e} (facets counted from 1)", path.display())).with_hint(WINDING_HINT))?;
             WallShape::Mesh(Arc::new(mesh))
         }
     })

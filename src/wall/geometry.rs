@@ -59,10 +59,16 @@ pub fn closest_point_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> (DVe
 
 /// Closest point of the rectangle origin + s u + t v (0 ≤ s, t ≤ 1) to `p`.
 pub fn closest_point_on_rectangle(p: DVec3, origin: DVec3, u: DVec3, v: DVec3) -> DVec3 {
+    rectangle_hit(p, origin, u, v).0
+}
+
+/// Closest point of the rectangle to `p`, and whether it is p's projection (inside the
+/// face, not clamped to its rim).
+pub fn rectangle_hit(p: DVec3, origin: DVec3, u: DVec3, v: DVec3) -> (DVec3, bool) {
     let d = p - origin;
-    let s = (d.dot(u) / u.length_squared()).clamp(0.0, 1.0);
-    let t = (d.dot(v) / v.length_squared()).clamp(0.0, 1.0);
-    origin + s * u + t * v
+    let (s, t) = (d.dot(u) / u.length_squared(), d.dot(v) / v.length_squared());
+    let inside = (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t);
+    (origin + s.clamp(0.0, 1.0) * u + t.clamp(0.0, 1.0) * v, inside)
 }
 
 #[cfg(test)]
@@ -88,5 +94,7 @@ mod tests {
     fn rectangle_clamps() {
         let q = closest_point_on_rectangle(DVec3::new(3.0, 0.5, 2.0), DVec3::ZERO, DVec3::X, DVec3::Y);
         assert_eq!(q, DVec3::new(1.0, 0.5, 0.0));
+        assert_eq!(rectangle_hit(DVec3::new(0.3, 0.5, -2.0), DVec3::ZERO, DVec3::X, DVec3::Y), (DVec3::new(0.3, 0.5, 0.0), true));
+        assert!(!rectangle_hit(DVec3::new(3.0, 0.5, 2.0), DVec3::ZERO, DVec3::X, DVec3::Y).1);
     }
 }

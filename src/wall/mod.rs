@@ -1,17 +1,22 @@
 //! Rigid walls: planes, rectangles and triangle meshes, optionally moving at a prescribed
-//! velocity. Plugin: [`WallContactPlugin`]; geometry in [`geometry`] and [`mesh_contact`].
+//! velocity. Plugin: [`WallContactPlugin`]; geometry in [`geometry`] and [`mesh_contact`],
+//! the one-sided contact rule in [`sided`], the penetration monitor in [`penetration`].
 //!
 //! Each particle keeps a candidate list of wall elements within the skin, rebuilt when the
 //! particles plus the walls have moved more than half the skin; each step then evaluates
 //! Hertz-Mindlin (wall side: infinite mass, R* = R_i, the wall material's E and ν) for the
-//! candidates only.
+//! candidates only. Every wall has a side: a plane its normal's, a rectangle u × v's, a
+//! mesh its triangles' winding (either turned by `side: Flip`).
 
 pub mod geometry;
 pub mod mesh_contact;
+pub mod penetration;
 mod shape;
+pub mod sided;
 mod stl;
 
 pub use shape::{TriMesh, Wall, WallOffset, WallShape};
+pub use penetration::WallPenetration;
 pub use stl::parse_stl;
 
 use crate::broad_phase::{carry_over, grid::max_displacement_sq, group_starts, NeighborList, NEW_PAIR};
@@ -22,12 +27,14 @@ use crate::particles::{single_table, split_by_chunks, ForceQuery, CHUNK};
 use crate::plugin::Plugin;
 use crate::scenario::Scene;
 use crate::schedule::StepSet;
-use crate::solver::SolverParams;
+use crate::solver::{Clock, SolverParams};
 use bevy_ecs::prelude::*;
-use geometry::closest_point_on_rectangle;
+use geometry::{closest_point_on_rectangle, rectangle_hit};
 use glam::DVec3;
-use mesh_contact::{dedup_mesh_hits, triangle_hit, TriangleHit};
+use mesh_contact::{dedup_mesh_hits, triangle_hit, MeshFeature, TriangleHit};
+use penetration::{CauseContext, Penetration, StepDepth};
 use rayon::prelude::*;
+use sided::sided_contact;
 
 /// Position of a wall in the scenario's wall list.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -139,22 +146,39 @@ fn plane_or_rectangle_contact(shape: &WallShape, offset: DVec3, x: DVec3, r: f64
             (d < r).then_some((-*normal, r - d))
         }
         WallShape::Rectangle { origin, u, v } => {
-            let q = closest_point_on_rectangle(x, *origin + offset, *u, *v);
-            toward(q, x, r, u.cross(*v).normalize())
+            let (q, on_face) = rectangle_hit(x, *origin + offset, *u, *v);
+            let normal = u.cross(*v).normalize();
+            sided_contact(q, x, r, on_face.then_some(normal), normal)
         }
         WallShape::Mesh(_) => None,
     }
 }
 
-/// Normal from x towards q and the overlap r − |q − x|, if positive.
-fn toward(q: DVec3, x: DVec3, r: f64, fallback_normal: DVec3) -> Option<(DVec3, f64)> {
-    let d = q - x;
-    let dist = d.length();
-    if dist >= r {
-        return None;
+/// Outward normal of the mesh surface at a hit's feature (`None` on the open rim).
+fn outward_normal(mesh: &TriMesh, feature: MeshFeature) -> Option<DVec3> {
+    match feature {
+        MeshFeature::Face(t) => Some(mesh.face_normal(t)).filter(|n| *n != DVec3::ZERO),
+        MeshFeature::Edge(a, b) => mesh.edge_normal(a, b),
+        MeshFeature::Vertex(v) => mesh.vertex_normal(v),
     }
-    let n = if dist > 0.0 { d / dist } else { -fallback_normal };
-    Some((n, r - dist))
+}
+
+/// Which side of a wall faces the particles, for `flexdem check`.
+pub fn describe_side(shape: &WallShape) -> String {
+    let v = |n: DVec3| format!("({:.4}, {:.4}, {:.4})", n.x, n.y, n.z);
+    match shape {
+        WallShape::Plane { normal, .. } => format!("plane, particles on the side of {}", v(*normal)),
+        WallShape::Rectangle { u, v: e, .. } => format!("rectangle, particles on the side of u × v = {}", v(u.cross(*e).normalize())),
+        WallShape::Mesh(mesh) => {
+            let (mean, area) = mesh.mean_normal();
+            format!(
+                "mesh of {} triangles ({area:.4} m²), particles on the side of its normals: area-weighted mean {} (length {:.3}: 1 when flat)",
+                mesh.triangles.len(),
+                v(mean.normalize_or_zero()),
+                mean.length()
+            )
+        }
+    }
 }
 
 /// Moves walls with their prescribed velocity (drift stage).
@@ -172,7 +196,10 @@ pub fn compute_wall_contacts(
     table: Res<InteractionTable>,
     solver: Res<SolverParams>,
     rolling: Option<Res<crate::contact::RollingFriction>>,
+    clock: Res<Clock>,
+    mut monitor: ResMut<WallPenetration>,
     wall_query: Query<(&WallIndex, &Wall, &WallOffset)>,
+    ids: Query<&ParticleId, With<Particle>>,
     mut particles: ForceQuery,
 ) {
     let Some((x, v, w, r, m, mat, motion, mut force, mut torque)) =
@@ -197,29 +224,48 @@ pub fn compute_wall_contacts(
         .zip(split_by_chunks(&mut c.force, start))
         .zip(split_by_chunks(&mut c.geometry, start))
         .collect();
-    let ctx = WallStep { table: &table, walls: &walls, keys, dt: solver.dt, clip: solver.clip, rolling: rolling.is_some() };
-    (
+    let ctx = WallStep {
+        table: &table,
+        walls: &walls,
+        keys,
+        dt: solver.dt,
+        clip: solver.clip,
+        rolling: rolling.is_some(),
+        gravity: solver.gravity,
+        warning: monitor.warning,
+    };
+    let depth = (
         force.bypass_change_detection().par_chunks_mut(CHUNK),
         torque.bypass_change_detection().par_chunks_mut(CHUNK),
         pieces,
     )
         .into_par_iter()
         .enumerate()
-        .for_each_init(Vec::<TriangleHit>::new, |hits, (ch, (fs, ts, (((shear, normal), forces), geometry)))| {
+        .map_init(Vec::<TriangleHit>::new, |hits, (ch, (fs, ts, (((shear, normal), forces), geometry)))| {
+            let mut depth = StepDepth::default();
             let base = start[ch * CHUNK] as usize;
             for (q, (f, t)) in fs.iter_mut().zip(ts.iter_mut()).enumerate() {
                 let p = ch * CHUNK + q;
                 let (lo, hi) = (start[p] as usize - base, start[p + 1] as usize - base);
                 normal[lo..hi].fill(0.0);
                 if motion[p] == Motion::Free && hi > lo {
-                    let body = WallBody { x: x[p].0, v: v[p].0, w: w[p].0, r: r[p].0, m: m[p].0, material: mat[p].0 };
+                    let body = WallBody {
+                        x: x[p].0,
+                        v: v[p].0,
+                        w: w[p].0,
+                        r: r[p].0,
+                        m: m[p].0,
+                        material: mat[p].0,
+                        pair_force: f.0,
+                        row: p as u32,
+                    };
                     let slots = Slots {
                         shear: &mut shear[lo..hi],
                         normal: &mut normal[lo..hi],
                         force: &mut forces[lo..hi],
                         geometry: &mut geometry[lo..hi],
                     };
-                    let (df, dtq) = ctx.particle(&body, start[p] as usize, slots, hits);
+                    let (df, dtq) = ctx.particle(&body, start[p] as usize, slots, hits, &mut depth);
                     f.0 += df;
                     t.0 += dtq;
                 }
@@ -229,7 +275,12 @@ pub fn compute_wall_contacts(
                     }
                 }
             }
-        });
+            depth
+        })
+        .reduce(StepDepth::default, StepDepth::merge);
+    let context = CauseContext { dt: solver.dt, gravity: solver.gravity.length(), largest_radius: monitor.largest_radius, stop: monitor.stop };
+    let id = |row: u32| single_table(ids.contiguous_iter().expect("dense particle table")).map_or(row, |ids| ids[row as usize].0);
+    monitor.record(depth, clock.step + 1, clock.time + solver.dt, context, id);
 }
 
 /// The particle's state as the wall kernel needs it.
@@ -240,6 +291,9 @@ struct WallBody {
     r: f64,
     m: f64,
     material: u16,
+    /// Particle contact forces on it so far this step, N (for the penetration monitor).
+    pair_force: DVec3,
+    row: u32,
 }
 
 /// One particle's candidate buffers.
@@ -258,14 +312,18 @@ struct WallStep<'a> {
     dt: f64,
     clip: crate::contact::NormalForceClip,
     rolling: bool,
+    gravity: DVec3,
+    /// Warning fraction of the penetration monitor.
+    warning: f64,
 }
 
 impl WallStep<'_> {
-    /// Force and torque on one particle from its candidates `first..first + shear.len()`.
-    fn particle(&self, b: &WallBody, first: usize, slots: Slots, hits: &mut Vec<TriangleHit>) -> (DVec3, DVec3) {
+    /// Force and torque on one particle from its candidates `first..first + shear.len()`;
+    /// its contacts are added to the step's `depth`.
+    fn particle(&self, b: &WallBody, first: usize, slots: Slots, hits: &mut Vec<TriangleHit>, depth: &mut StepDepth) -> (DVec3, DVec3) {
         let Slots { shear, normal, force: forces, geometry } = slots;
         let (mut force, mut torque, mut rolling_load) = (DVec3::ZERO, DVec3::ZERO, 0.0);
-        let mut apply = |n: DVec3, delta_n: f64, wall: &Wall, slot: usize, shear: &mut [DVec3], normal: &mut [f64]| {
+        let mut apply = |n: DVec3, delta_n: f64, wall: &Wall, wall_index: u16, slot: usize, shear: &mut [DVec3], normal: &mut [f64]| {
             let arm = b.r - 0.5 * delta_n;
             let v_rel = wall.velocity - b.v - (arm * b.w).cross(n);
             let point = ContactPoint { n, delta_n, r_star: b.r, m_star: b.m, v_rel };
@@ -277,6 +335,19 @@ impl WallStep<'_> {
             normal[slot] = if res.normal == 0.0 { f64::MIN_POSITIVE } else { res.normal };
             forces[slot] = res.force_on_i;
             geometry[slot] = (n, delta_n);
+            let contact = Penetration {
+                ratio: delta_n / b.r,
+                delta: delta_n,
+                radius: b.r,
+                mass: b.m,
+                e_star: coefficients.e_star,
+                approach_speed: (b.v - wall.velocity).dot(n),
+                wall_force: res.normal,
+                pressing: (b.pair_force + b.m * self.gravity).dot(n),
+                row: b.row,
+                wall: wall_index,
+            };
+            depth.add(contact, self.warning);
         };
         let mut k = 0;
         while k < shear.len() {
@@ -298,15 +369,15 @@ impl WallStep<'_> {
                     dedup_mesh_hits(mesh, hits);
                     for h in hits.iter().filter(|h| h.counts) {
                         let face_n = mesh.face_normal(h.triangle);
-                        if let Some((n, delta)) = toward(h.point, b.x, b.r, face_n) {
-                            apply(n, delta, wall, h.slot, shear, normal);
+                        if let Some((n, delta)) = sided_contact(h.point, b.x, b.r, outward_normal(mesh, h.feature), face_n) {
+                            apply(n, delta, wall, wi, h.slot, shear, normal);
                         }
                     }
                     k = end;
                 }
                 shape => {
                     if let Some((n, delta)) = plane_or_rectangle_contact(shape, offset, b.x, b.r) {
-                        apply(n, delta, wall, k, shear, normal);
+                        apply(n, delta, wall, wi, k, shear, normal);
                     }
                     k += 1;
                 }
@@ -336,6 +407,16 @@ impl Plugin for WallContactPlugin {
         for (i, wall) in scene.walls.iter().enumerate() {
             world.spawn((WallIndex(i as u16), wall.clone(), WallOffset::default()));
         }
+        let solver = &scene.scenario.solver;
+        world.insert_resource(WallPenetration {
+            warning: solver.wall_penetration_warning,
+            stop: solver.max_wall_penetration,
+            beyond_warning: 0,
+            deepest: None,
+            stopped: None,
+            wall_names: scene.walls.iter().map(|w| w.name.clone()).collect(),
+            largest_radius: scene.spawns.iter().flat_map(|b| &b.particles).map(|p| p.radius.0).fold(0.0, f64::max),
+        });
         world.insert_resource(WallContacts {
             skin: scene.skin,
             wall_material: scene.walls.iter().map(|w| w.material).collect(),

@@ -5,13 +5,23 @@ use glam::DVec3;
 use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
-/// A triangle mesh with shared (welded) vertices, so that edges and vertices have identities.
+/// A triangle mesh with shared (welded) vertices, so that edges and vertices have identities,
+/// and the outward normals of its faces, interior edges and interior vertices (the side the
+/// particles live on, see [`super::sided`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TriMesh {
     /// Vertex positions, m.
     pub vertices: Vec<DVec3>,
     /// Vertex index triples.
     pub triangles: Vec<[u32; 3]>,
+    /// Unit outward normal per triangle (zero for a zero-area one).
+    face_normals: Vec<DVec3>,
+    /// Unit pseudo-normal (the mean of its two faces' normals) of each edge shared by exactly
+    /// two triangles; edges on the open rim of the surface (or non-manifold) have none.
+    edge_normals: FxHashMap<(u32, u32), DVec3>,
+    /// Angle-weighted pseudo-normal of each vertex all of whose edges are interior, zero on
+    /// the rim (Bærentzen & Aanæs 2005: its sign tells inside from outside at a vertex).
+    vertex_normals: Vec<DVec3>,
 }
 
 impl TriMesh {
@@ -40,13 +50,107 @@ impl TriMesh {
                 })
             })
             .collect();
-        Self { vertices, triangles }
+        Self::new(vertices, triangles)
     }
 
-    /// Unit normal of triangle t (right-hand rule over its vertex order).
+    /// A mesh of these vertices and triangles, its outward normals by the right-hand rule
+    /// over each triangle's vertex order.
+    pub fn new(vertices: Vec<DVec3>, triangles: Vec<[u32; 3]>) -> Self {
+        let corners = |t: &[u32; 3]| t.map(|i| vertices[i as usize]);
+        let face_normals: Vec<DVec3> = triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = corners(t);
+                (b - a).cross(c - a).normalize_or_zero()
+            })
+            .collect();
+        let mut edges: FxHashMap<(u32, u32), (u32, DVec3)> = FxHashMap::default();
+        for (t, tri) in triangles.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                let e = edges.entry((a.min(b), a.max(b))).or_insert((0, DVec3::ZERO));
+                *e = (e.0 + 1, e.1 + face_normals[t]);
+            }
+        }
+        let mut on_rim = vec![false; vertices.len()];
+        for (&(a, b), &(count, _)) in &edges {
+            if count != 2 {
+                on_rim[a as usize] = true;
+                on_rim[b as usize] = true;
+            }
+        }
+        let mut vertex_normals = vec![DVec3::ZERO; vertices.len()];
+        for (t, tri) in triangles.iter().enumerate() {
+            let p = corners(tri);
+            for k in 0..3 {
+                let (e1, e2) = ((p[(k + 1) % 3] - p[k]).normalize_or_zero(), (p[(k + 2) % 3] - p[k]).normalize_or_zero());
+                vertex_normals[tri[k] as usize] += e1.dot(e2).clamp(-1.0, 1.0).acos() * face_normals[t];
+            }
+        }
+        for (n, rim) in vertex_normals.iter_mut().zip(&on_rim) {
+            *n = if *rim { DVec3::ZERO } else { n.normalize_or_zero() };
+        }
+        let edge_normals = edges.into_iter().filter(|e| e.1.0 == 2).map(|(k, (_, n))| (k, n.normalize_or_zero())).collect();
+        Self { vertices, triangles, face_normals, edge_normals, vertex_normals }
+    }
+
+    /// The same mesh with every vertex scaled by `scale` then shifted by `offset`.
+    pub fn transformed(self, scale: f64, offset: DVec3) -> Self {
+        let vertices = self.vertices.iter().map(|v| *v * scale + offset).collect();
+        Self::new(vertices, self.triangles)
+    }
+
+    /// The mesh facing the other way. The vertex order is kept (only the normals turn), so a
+    /// flipped mesh computes its closest points exactly as the original does.
+    pub fn flipped(mut self) -> Self {
+        for n in self.face_normals.iter_mut().chain(self.edge_normals.values_mut()).chain(self.vertex_normals.iter_mut()) {
+            *n = -*n;
+        }
+        self
+    }
+
+    /// Two triangles that share an edge and run along it the same way, if any: their faces
+    /// point to opposite sides of the surface, so the mesh has no one side.
+    pub fn winding_conflict(&self) -> Option<(u32, u32)> {
+        let mut directed: FxHashMap<(u32, u32), u32> = FxHashMap::default();
+        for (t, tri) in self.triangles.iter().enumerate() {
+            for k in 0..3 {
+                if let Some(&other) = directed.get(&(tri[k], tri[(k + 1) % 3])) {
+                    return Some((other, t as u32));
+                }
+                directed.insert((tri[k], tri[(k + 1) % 3]), t as u32);
+            }
+        }
+        None
+    }
+
+    /// Area-weighted mean of the outward normals (its length is 1 for a flat mesh, less
+    /// for a curved one) and the total area, m².
+    pub fn mean_normal(&self) -> (DVec3, f64) {
+        let (mut sum, mut area) = (DVec3::ZERO, 0.0);
+        for (t, n) in self.triangles.iter().zip(&self.face_normals) {
+            let [a, b, c] = t.map(|i| self.vertices[i as usize]);
+            let twice = (b - a).cross(c - a).length();
+            sum += twice * *n;
+            area += 0.5 * twice;
+        }
+        (if area > 0.0 { sum / (2.0 * area) } else { DVec3::ZERO }, area)
+    }
+
+    /// Unit outward normal of triangle t (zero for zero area).
     pub fn face_normal(&self, t: u32) -> DVec3 {
-        let [a, b, c] = self.triangles[t as usize].map(|i| self.vertices[i as usize]);
-        (b - a).cross(c - a).normalize_or_zero()
+        self.face_normals[t as usize]
+    }
+
+    /// Unit outward pseudo-normal of an interior edge (welded vertices a, b, ascending), or
+    /// `None` on the rim of the surface.
+    pub fn edge_normal(&self, a: u32, b: u32) -> Option<DVec3> {
+        self.edge_normals.get(&(a, b)).copied().filter(|n| *n != DVec3::ZERO)
+    }
+
+    /// Unit outward pseudo-normal of an interior vertex, or `None` on the rim.
+    pub fn vertex_normal(&self, v: u32) -> Option<DVec3> {
+        Some(self.vertex_normals[v as usize]).filter(|n| *n != DVec3::ZERO)
     }
 }
 
@@ -60,7 +164,8 @@ pub enum WallShape {
         /// Unit normal.
         normal: DVec3,
     },
-    /// Two-sided rectangle origin + s u + t v.
+    /// One-sided rectangle origin + s u + t v (0 ≤ s, t ≤ 1); particles live on the side of
+    /// u × v.
     Rectangle {
         /// A corner.
         origin: DVec3,
@@ -69,7 +174,7 @@ pub enum WallShape {
         /// Second edge.
         v: DVec3,
     },
-    /// Two-sided triangle mesh.
+    /// One-sided triangle mesh; particles live on the side of its outward normals.
     Mesh(Arc<TriMesh>),
 }
 

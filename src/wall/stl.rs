@@ -20,7 +20,11 @@ pub fn parse_stl(bytes: &[u8]) -> Result<TriMesh, String> {
     let mut soup = Vec::new();
     for (k, facet) in reader.enumerate() {
         let facet_no = k + 1;
-        let t = facet.map_err(|e| format!("facet {facet_no}: {e} (a facet is `facet normal nx ny nz`, `outer loop`, three `vertex x y z`, `endloop`, `endfacet`)"))?;
+        let t = facet.map_err(|e| {
+            let e = e.to_string();
+            let shape = "(a facet is `facet normal nx ny nz`, `outer loop`, three `vertex x y z`, `endloop`, `endfacet`)";
+            if e.contains("finite") { format!("facet {facet_no}: {e}") } else { format!("facet {facet_no}: {e} {shape}") }
+        })?;
         soup.push(checked_facet(facet_no, &t)?);
     }
     if soup.is_empty() {
@@ -61,15 +65,16 @@ fn checked_facet(facet_no: usize, t: &stl_io::Triangle) -> Result<[DVec3; 3], St
     if !stored.is_finite() {
         return Err(format!("facet {facet_no}: its normal is not finite: {:?}", stored.to_array()));
     }
-    if let Some(n) = winding_normal(&tri) {
-        if stored != DVec3::ZERO && stored.normalize().dot(n) <= 0.0 {
-            return Err(format!(
-                "facet {facet_no}: its stored normal {:?} points against the normal of its winding {:?} (right-hand rule over its vertices): \
-                 the file's two orientations disagree, and flexdem takes a wall's side from the winding",
-                stored.to_array(),
-                n.to_array()
-            ));
-        }
+    if let Some(n) = winding_normal(&tri)
+        && stored != DVec3::ZERO
+        && stored.normalize().dot(n) <= 0.0
+    {
+        return Err(format!(
+            "facet {facet_no}: its stored normal {:?} points against the normal of its winding {:?} (right-hand rule over its vertices): \
+             the file's two orientations disagree, and flexdem takes a wall's side from the winding",
+            stored.to_array(),
+            n.to_array()
+        ));
     }
     Ok(tri)
 }
