@@ -15,13 +15,19 @@ const MESH: &str = "Mesh(vertices: [(-0.5, -0.5, 0), (0.5, -0.5, 0), (0.5, 0.5, 
 const PLANE: &str = "Plane(point: (0, 0, 0), normal: (0, 0, 1))";
 
 /// A soft sphere (R = 0.01 m, ρ = 2500, E = 1e5 Pa, e = 1, no gravity) dropped on `floor`
-/// at `speed` from just above it; `solver_extra` is appended to the solver section.
+/// at `speed` from just above (0.1, 0.05), on a face of [`MESH`]; `solver_extra` is appended
+/// to the solver section.
 fn soft_drop(floor: &str, speed: f64, solver_extra: &str) -> flexdem::Simulation {
+    soft_drop_at(floor, (0.1, 0.05), speed, solver_extra)
+}
+
+/// [`soft_drop`] above (x, y).
+fn soft_drop_at(floor: &str, (x, y): (f64, f64), speed: f64, solver_extra: &str) -> flexdem::Simulation {
     sim(&format!(
         "(name: \"soft\", solver: (dt: Fixed(1e-5), duration: 0.2{solver_extra}),
           materials: [(name: \"soft\", density: 2500, youngs_modulus: 1e5, poisson: 0.25)],
           interactions: [(between: (\"soft\", \"soft\"), friction: 0.0, restitution: 1.0)],
-          generators: [(material: \"soft\", layout: List([(position: (0.1, 0.05, 0.0101), radius: 0.01, velocity: (0, 0, -{speed}))]))],
+          generators: [(material: \"soft\", layout: List([(position: ({x}, {y}, 0.0101), radius: 0.01, velocity: (0, 0, -{speed}))]))],
           walls: [(name: \"floor\", material: \"soft\", shape: {floor})])"
     ))
 }
@@ -83,11 +89,19 @@ fn past_the_face_a_sphere_is_pushed_back_as_by_a_plane() {
     // a one-sided one continues the same contact law, so the impact is the plane's.
     let (delta, _, _) = hertz_impact(E_STAR, 0.01, MASS, 3.0);
     assert!(delta > 0.01, "the test must take the centre past the face");
-    let run = |floor: &str| bounce(soft_drop(floor, 3.0, ", max_wall_penetration: 10"), 100_000).unwrap_or_else(|e| panic!("{e}"));
-    let (plane_lowest, plane_v) = run(PLANE);
+    let run = |floor: &str, at| bounce(soft_drop_at(floor, at, 3.0, ", max_wall_penetration: 10"), 100_000).unwrap_or_else(|e| panic!("{e}"));
+    let (plane_lowest, plane_v) = run(PLANE, (0.1, 0.05));
     assert!(rel(0.01 - plane_lowest, delta) < 1e-2, "plane: overlap {} vs Hertz {delta}", 0.01 - plane_lowest);
-    for (name, floor) in [("rectangle", RECTANGLE), ("mesh", MESH)] {
-        let (lowest, v) = run(floor);
+    // On a mesh face, on the seam of two faces (an interior edge: its pseudo-normal says
+    // which side is behind) and on the vertex shared by six (an angle-weighted one).
+    let cases = [
+        ("rectangle", RECTANGLE, (0.1, 0.05)),
+        ("mesh face", MESH, (0.1, 0.05)),
+        ("mesh seam", MESH, (0.1, 0.1)),
+        ("STL vertex of 6 triangles", "Stl(file: \"assets/meshes/hexagon_fan.stl\")", (0.0, 0.0)),
+    ];
+    for (name, floor, at) in cases {
+        let (lowest, v) = run(floor, at);
         println!("{name}: lowest centre {lowest:.6e} m (plane {plane_lowest:.6e}), leaves at {v:?} (plane {plane_v:?})");
         assert!(lowest < 0.0, "{name}: the centre went behind the face");
         assert!((lowest - plane_lowest).abs() < 1e-9 * 0.01, "{name}: lowest centre differs from the plane's");
