@@ -216,6 +216,38 @@ mod tests {
         // An infinite coordinate does not blow up the welding quantum either.
         assert!(m.vertices[m.triangles[1][0] as usize].is_nan());
     }
+
+    /// A roof: two faces rising to the ridge x = 0 (a convex edge), wound facing up.
+    fn roof() -> TriMesh {
+        let (a, b) = (DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.0, 1.0, 1.0));
+        TriMesh::weld(&[[DVec3::new(-1.0, 0.0, 0.0), a, b], [a, DVec3::new(1.0, 0.0, 0.0), b]])
+    }
+
+    #[test]
+    fn the_ridge_pseudo_normal_is_the_mean_of_its_faces_and_the_rim_has_none() {
+        let m = roof();
+        assert_eq!(m.winding_conflict(), None);
+        let s = 0.5f64.sqrt();
+        assert!((m.face_normal(0) - DVec3::new(-s, 0.0, s)).length() < 1e-15);
+        assert!((m.face_normal(1) - DVec3::new(s, 0.0, s)).length() < 1e-15);
+        // Ridge = welded vertices 1 and 2 (a, b); every other edge is on the rim.
+        assert!((m.edge_normal(1, 2).unwrap() - DVec3::Z).length() < 1e-15);
+        assert_eq!(m.edge_normal(0, 1), None);
+        assert!((0..4).all(|v| m.vertex_normal(v).is_none()), "all four vertices are on the rim");
+        let (mean, area) = m.mean_normal();
+        assert!((mean - DVec3::new(0.0, 0.0, s)).length() < 1e-15 && (area - 2f64.sqrt()).abs() < 1e-15);
+        let f = m.clone().flipped();
+        assert_eq!((&f.vertices, &f.triangles), (&m.vertices, &m.triangles), "a flip keeps the vertex order");
+        assert_eq!(f.face_normal(1), -m.face_normal(1));
+        assert_eq!(f.edge_normal(1, 2), m.edge_normal(1, 2).map(|n| -n));
+    }
+
+    #[test]
+    fn a_triangle_wound_against_its_neighbour_is_found() {
+        let (a, b) = (DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.0, 1.0, 1.0));
+        let m = TriMesh::weld(&[[DVec3::new(-1.0, 0.0, 0.0), a, b], [DVec3::new(1.0, 0.0, 0.0), a, b]]);
+        assert_eq!(m.winding_conflict(), Some((0, 1)));
+    }
 }
 
 /// Displacement of a wall since t = 0 (updated by the drift), m.
