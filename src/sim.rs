@@ -37,6 +37,8 @@ pub enum RunError {
         /// Its simulated time, s.
         time: f64,
     },
+    /// A particle went deeper into a wall than `solver.max_wall_penetration`.
+    WallPenetration(crate::wall::penetration::PenetrationReport),
 }
 
 impl fmt::Display for RunError {
@@ -66,6 +68,7 @@ impl fmt::Display for RunError {
             RunError::Interrupted { signal, step, time } => {
                 write!(f, "stopped by {} after step {step} (t = {time:.6e} s)", signal_name(*signal))
             }
+            RunError::WallPenetration(r) => write!(f, "{r}"),
         }
     }
 }
@@ -150,6 +153,10 @@ impl Simulation {
     /// Runs one step.
     pub fn step(&mut self) -> Result<(), RunError> {
         self.schedule.run(&mut self.world);
+        // The wall pass runs before the watchdog: a penetration is the earlier, causal event.
+        if let Some(report) = self.world.get_resource::<crate::wall::WallPenetration>().and_then(|p| p.stopped.clone()) {
+            return Err(RunError::WallPenetration(report));
+        }
         if let Some(message) = self.world.get_resource::<crate::spawn::SpawnCheck>().and_then(|c| c.refused.clone()) {
             return Err(RunError::SpawnOverlap(message));
         }
