@@ -229,7 +229,7 @@ pub fn check_initial_overlaps(
         let x: Vec<DVec3> = spheres.iter().map(|s| s.x).collect();
         let materials: Vec<u16> = particles.iter().map(|(p, _)| p.material.0).collect();
         let bonds = group.iter().flat_map(|b| &b.bonds).map(|b| (b.i - base, b.j - base));
-        let bonded = bonded_pairs(bonds, rules, &x, &materials);
+        let bonded = bonded_pairs(bonds, rules, t, &x, &materials);
         let at = |k: usize| [At::Field("generators"), At::Item(particles[k].1), At::Field("layout")];
         let percent = |depth: f64, r: f64| 100.0 * depth / r;
         if let Some(Overlap::Pair { a, b, depth }) = pair_overlap(&spheres, 0, &bonded, tolerance) {

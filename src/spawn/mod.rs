@@ -69,7 +69,7 @@ fn refusal(world: &mut World, batch: &SpawnBatch) -> Option<String> {
     // Ids are rows here: the batch's ids follow those present.
     let x: Vec<_> = spheres.iter().map(|s| s.x).collect();
     let materials: Vec<u16> = present.iter().map(|p| p.4).collect();
-    let bonded = overlap::bonded_pairs(batch.bonds.iter().map(|b| (b.i, b.j)), &check.rules, &x, &materials);
+    let bonded = overlap::bonded_pairs(batch.bonds.iter().map(|b| (b.i, b.j)), &check.rules, batch.start_time, &x, &materials);
     let overlap::Overlap::Pair { a, b, depth } = overlap::pair_overlap(&spheres, first_new, &bonded, check.tolerance)? else { return None };
     let (pa, pb) = (present[a], present[b]);
     Some(format!(

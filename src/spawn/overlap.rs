@@ -51,11 +51,13 @@ pub enum Overlap {
     },
 }
 
-/// Pairs that may overlap: bonded by their generator (`bonds`, as sphere indices) or by an
-/// auto-bonding rule.
-pub fn bonded_pairs(bonds: impl Iterator<Item = (u32, u32)>, rules: &[AutoBond], x: &[DVec3], materials: &[u16]) -> FxHashSet<(u32, u32)> {
+/// Pairs that may overlap when spheres appear at time `t`: bonded by their generator
+/// (`bonds`, as sphere indices) or by an auto-bonding rule that fires at that very time (a
+/// rule that fired earlier never bonds them; one that fires later comes after the overlap
+/// has pushed them apart).
+pub fn bonded_pairs(bonds: impl Iterator<Item = (u32, u32)>, rules: &[AutoBond], t: f64, x: &[DVec3], materials: &[u16]) -> FxHashSet<(u32, u32)> {
     let mut pairs: FxHashSet<(u32, u32)> = bonds.map(|(i, j)| (i.min(j), i.max(j))).collect();
-    for rule in rules {
+    for rule in rules.iter().filter(|r| (r.at - t).abs() <= 1e-12 * t.max(1.0)) {
         pairs.extend(auto_bond_pairs(rule, x, materials));
     }
     pairs

@@ -14,6 +14,13 @@ const ZERO_AREA: f64 = 1e-10;
 
 /// Parses STL bytes (ASCII or binary); returns the welded mesh or a message naming the facet.
 pub fn parse_stl(bytes: &[u8]) -> Result<TriMesh, String> {
+    let blanked;
+    let bytes = if is_binary_with_solid_header(bytes) {
+        blanked = [b"     ".as_slice(), &bytes[5..]].concat();
+        &blanked[..]
+    } else {
+        bytes
+    };
     check_binary_size(bytes)?;
     let mut cursor = Cursor::new(bytes);
     let reader = stl_io::create_stl_reader(&mut cursor).map_err(|e| format!("not an STL file: {e}"))?;
@@ -34,6 +41,19 @@ pub fn parse_stl(bytes: &[u8]) -> Result<TriMesh, String> {
         return Err(format!("all {} triangles of the STL file have zero area: it defines no surface", soup.len()));
     }
     Ok(TriMesh::weld(&soup))
+}
+
+/// Exporters (SolidWorks among them) start the free 80-byte header of a binary file with
+/// "solid", which stl_io takes for ASCII. A file whose size is exactly that of its announced
+/// binary triangles, with no "facet" keyword near its start, is binary: its header's first
+/// word is blanked before reading.
+fn is_binary_with_solid_header(bytes: &[u8]) -> bool {
+    if !bytes.starts_with(b"solid") || bytes.len() < 84 {
+        return false;
+    }
+    let count = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
+    let head = &bytes[..bytes.len().min(1024)];
+    bytes.len() as u64 == 84 + 50 * count && !head.windows(5).any(|w| w == b"facet")
 }
 
 /// stl_io reads a truncated binary file until it runs out; its size says so at once (and a
@@ -121,6 +141,18 @@ facet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloo
         assert_eq!(a.triangles.len(), 2);
         let b = parse_stl(&binary(&[[[0.0, 0., 0.], [1., 0., 0.], [0., 1., 0.]], [[1., 0., 0.], [1., 1., 0.], [0., 1., 0.]]], [0.0; 3])).unwrap();
         assert_eq!((b.vertices, b.triangles), (a.vertices, a.triangles));
+    }
+
+    #[test]
+    fn a_binary_file_whose_header_starts_with_solid_is_read_as_binary() {
+        let tris = [[[0.0, 0., 0.], [1., 0., 0.], [0., 1., 0.]], [[1., 0., 0.], [1., 1., 0.], [0., 1., 0.]]];
+        let mut b = binary(&tris, [0.0; 3]);
+        b[..14].copy_from_slice(b"solid exported");
+        let m = parse_stl(&b).unwrap();
+        assert_eq!((m.vertices, m.triangles), {
+            let a = parse_stl(&ascii(TWO)).unwrap();
+            (a.vertices, a.triangles)
+        });
     }
 
     #[test]
