@@ -98,6 +98,9 @@ fn names_that_would_break_the_csv_or_leave_the_run_folder() {
 fn duplicated_walls_interactions_and_outputs() {
     let two_floors = variant("walls: [(name: \"floor\"", "walls: [(name: \"floor\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1))), (name: \"floor\"");
     refuses("two_floors", &two_floors, "5:106", "two walls are named \"floor\"");
+    // An unnamed second wall is "wall1": a first wall named so clashes with it.
+    let default_name = variant("walls: [(name: \"floor\"", "walls: [(name: \"wall1\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1))), (name: None");
+    refuses("default_wall_name", &default_name, "5:106", "two walls are named \"wall1\"");
     refuses("wall_like_group", &variant("name: \"floor\"", "name: \"debris\""), "5:20", "the wall \"debris\" has the name of a generator");
     let twice = variant("restitution: 0.5)]", "restitution: 0.5), (between: (\"rock\", \"rock\"), friction: 0.3, restitution: 0.2)]");
     refuses("interaction_twice", &twice, "3:92", "the interaction between \"rock\" and \"rock\" is given twice");

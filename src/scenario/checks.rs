@@ -64,13 +64,16 @@ pub fn check_names(scenario: &Scenario, src: &Source) -> Result<(), ScenarioErro
             groups.push(n);
         }
     }
-    let mut walls: Vec<&str> = Vec::new();
+    // Walls without a name are called `wall<N>` (their place in the list).
+    let mut walls: Vec<String> = Vec::new();
     for (w, wall) in scenario.walls.iter().enumerate() {
-        let Some(n) = &wall.name else { continue };
         let at = [At::Field("walls"), At::Item(w), At::Field("name")];
-        check_name(n, "wall", src, &at)?;
-        if walls.contains(&n.as_str()) {
-            return Err(src.error_in(&at, format!("two walls are named \"{n}\": diagnostics could not tell them apart")));
+        if let Some(n) = &wall.name {
+            check_name(n, "wall", src, &at)?;
+        }
+        let n = wall.name.clone().unwrap_or_else(|| format!("wall{w}"));
+        if walls.contains(&n) {
+            return Err(src.error_in(&at, format!("two walls are named \"{n}\" (an unnamed wall is called wall<N>): diagnostics could not tell them apart")));
         }
         if groups.contains(&n.as_str()) {
             return Err(src.error_in(&at, format!("the wall \"{n}\" has the name of a generator: a diagnostic naming it would be ambiguous")));
@@ -104,7 +107,7 @@ fn check_outputs(outputs: &[OutputSpec], src: &Source) -> Result<(), ScenarioErr
         if paths.iter().any(|(k, _)| *k == kind) {
             return Err(src
                 .error_in(&[At::Field("outputs"), At::Item(o)], format!("a second {kind} output: a run writes at most one"))
-                .with_hint("put every series into the one Csv output's `series` list"));
+                .with_hint(if kind == "Csv" { "put every series into the one Csv output's `series` list" } else { "keep one" }));
         }
         check_output_path(path, src, &at)?;
         let clean = |p: &str| Path::new(p).components().filter(|c| *c != Component::CurDir).collect::<std::path::PathBuf>();

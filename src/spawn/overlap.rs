@@ -9,7 +9,7 @@
 //! push each other (two immovable particles; an immovable particle and a wall).
 
 use crate::scenario::bonds::{auto_bond_pairs, AutoBond};
-use crate::wall::geometry::{closest_point_on_rectangle, closest_point_on_triangle};
+use crate::wall::geometry::{closest_point_on_triangle, rectangle_hit, Feature};
 use crate::wall::WallShape;
 use glam::DVec3;
 use rustc_hash::FxHashSet;
@@ -84,19 +84,34 @@ pub fn pair_overlap(spheres: &[Sphere], first_new: usize, bonded: &FxHashSet<(u3
     worst
 }
 
-/// Distance from `x` to the surface of a wall shifted by `offset`; negative behind a plane.
-pub fn wall_distance(shape: &WallShape, offset: DVec3, x: DVec3) -> f64 {
+/// Overlap of a sphere (centre `x`, radius `r`) with a wall shifted by `offset`, as the
+/// contact will see it: r − distance in front of the surface; behind a plane, or behind a
+/// rectangle's or triangle's face within the contact band, r + distance (walls are
+/// one-sided: such a centre is pushed out through the face).
+pub fn wall_depth(shape: &WallShape, offset: DVec3, x: DVec3, r: f64) -> f64 {
+    let depth = |q: DVec3, on_face: bool, normal: DVec3| {
+        let d = q.distance(x);
+        if d >= r {
+            r - d
+        } else if on_face && (x - q).dot(normal) < 0.0 {
+            r + d
+        } else {
+            r - d
+        }
+    };
     match shape {
-        WallShape::Plane { point, normal } => (x - (*point + offset)).dot(*normal),
-        WallShape::Rectangle { origin, u, v } => closest_point_on_rectangle(x, *origin + offset, *u, *v).distance(x),
-        WallShape::Mesh(mesh) => mesh
-            .triangles
-            .iter()
+        WallShape::Plane { point, normal } => r - (x - (*point + offset)).dot(*normal),
+        WallShape::Rectangle { origin, u, v } => {
+            let (q, on_face) = rectangle_hit(x, *origin + offset, *u, *v);
+            depth(q, on_face, u.cross(*v))
+        }
+        WallShape::Mesh(mesh) => (0..mesh.triangles.len() as u32)
             .map(|t| {
-                let [a, b, c] = t.map(|k| mesh.vertices[k as usize] + offset);
-                closest_point_on_triangle(x, a, b, c).0.distance(x)
+                let [a, b, c] = mesh.triangles[t as usize].map(|k| mesh.vertices[k as usize] + offset);
+                let (q, feature) = closest_point_on_triangle(x, a, b, c);
+                depth(q, feature == Feature::Face, mesh.face_normal(t))
             })
-            .fold(f64::INFINITY, f64::min),
+            .fold(f64::NEG_INFINITY, f64::max),
     }
 }
 
@@ -105,7 +120,7 @@ pub fn wall_overlap(spheres: &[Sphere], first_new: usize, walls: &[(&WallShape, 
     let mut worst: Option<Overlap> = None;
     for (p, s) in spheres.iter().enumerate().skip(first_new).filter(|(_, s)| s.free) {
         for (w, (shape, offset)) in walls.iter().enumerate() {
-            let depth = s.r - wall_distance(shape, *offset, s.x);
+            let depth = wall_depth(shape, *offset, s.x, s.r);
             if depth > tolerance * s.r && worst.is_none_or(|o| matches!(o, Overlap::Wall { depth: d, .. } if depth > d)) {
                 worst = Some(Overlap::Wall { p, wall: w, depth });
             }
@@ -142,8 +157,11 @@ mod tests {
         let walls = [(&plane, DVec3::ZERO), (&rect, DVec3::ZERO)];
         // Behind the plane: the overlap is the radius plus the distance behind.
         assert_eq!(wall_overlap(&[free(-0.05, 0.1)], 0, &walls, 0.01), Some(Overlap::Wall { p: 0, wall: 0, depth: 0.15000000000000002 }));
-        // Centred on the rectangle: overlap = radius.
+        // Centred on the rectangle: overlap = radius; 0.05 behind its face (u × v = +x):
+        // the radius plus that depth, as the one-sided contact will push it.
         assert_eq!(wall_overlap(&[free(1.0, 0.1)], 0, &walls, 0.01), Some(Overlap::Wall { p: 0, wall: 1, depth: 0.1 }));
+        assert!(matches!(wall_overlap(&[free(0.95, 0.1)], 0, &walls, 0.01), Some(Overlap::Wall { wall: 1, depth, .. }) if (depth - 0.15).abs() < 1e-12));
+        assert!(matches!(wall_overlap(&[free(1.05, 0.1)], 0, &walls, 0.01), Some(Overlap::Wall { wall: 1, depth, .. }) if (depth - 0.05).abs() < 1e-12));
         assert_eq!(wall_overlap(&[free(0.5, 0.1)], 0, &walls, 0.01), None);
         // An immovable sphere in a wall feels no force: not an overlap.
         assert_eq!(wall_overlap(&[Sphere { free: false, ..free(1.0, 0.1) }], 0, &walls, 0.01), None);
