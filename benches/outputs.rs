@@ -9,8 +9,7 @@ use flexdem::{Scene, Simulation};
 use std::path::Path;
 use std::time::Instant;
 
-fn configuration(base: &Scene, outputs: &str) -> Scene {
-    let mut scene = base.clone();
+fn configuration(outputs: &str) -> Scene {
     let debris = || "debris".to_owned();
     let csv = OutputSpec::Csv {
         file: "series.csv".to_owned(),
@@ -24,11 +23,12 @@ fn configuration(base: &Scene, outputs: &str) -> Scene {
         ],
     };
     let rrd = OutputSpec::Rrd { file: "run.rrd".to_owned(), interval: 0.01, max_speed: None, max_tension: None };
-    scene.scenario.outputs = match outputs {
+    let outputs_of = match outputs {
         "none" => vec![],
         "csv" => vec![csv],
         _ => vec![csv, rrd],
     };
+    let mut scene = Scene::load_edited(Path::new("scenarios/slope10k.ron"), |s| s.outputs = outputs_of).unwrap_or_else(|e| panic!("{e}"));
     scene.out_dir = std::env::temp_dir().join(format!("flexdem-bench-outputs-{outputs}"));
     scene
 }
@@ -42,7 +42,7 @@ fn main() {
     let mut rates = vec![Vec::new(); kinds.len()];
     for _round in 0..2 {
         for (k, kind) in kinds.iter().enumerate() {
-            let scene = configuration(&base, kind);
+            let scene = configuration(kind);
             let rate = pool.install(|| {
                 let mut sim = Simulation::new(&scene).unwrap();
                 let start = Instant::now();

@@ -1,11 +1,10 @@
 //! External drives in the PostForce stage: constant loads on particles
 //! ([`LoadPlugin`]) and global viscous damping ([`DampingPlugin`]).
 
-use crate::components::*;
-use crate::particles::{single_table, CHUNK};
-use crate::plugin::Plugin;
-use crate::scenario::Scene;
-use crate::schedule::StepSet;
+use crate::world::components::*;
+use crate::world::table::{single_table, CHUNK};
+use crate::plugin::{BuildCtx, Plugin};
+use crate::schedule::PostForceSystems;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -26,25 +25,30 @@ pub fn apply_loads(loads: Res<ExternalLoads>, mut q: Query<&mut Force, With<Part
 }
 
 /// Constant loads from the generators' `load` field.
-pub struct LoadPlugin;
+pub struct LoadPlugin {
+    loads: Vec<(u32, DVec3)>,
+}
+
+impl LoadPlugin {
+    /// On when some particle carries a load: (particle id, force in N).
+    pub fn resolve(loads: Vec<(u32, DVec3)>) -> Option<Self> {
+        (!loads.is_empty()).then_some(LoadPlugin { loads })
+    }
+}
 
 impl Plugin for LoadPlugin {
     fn name(&self) -> &'static str {
         "load"
     }
-    fn wanted(&self, scene: &Scene) -> Option<String> {
-        let n: usize = scene.spawns.iter().filter(|b| b.load != DVec3::ZERO).map(|b| b.particles.len()).sum();
-        (n > 0).then(|| format!("constant loads on {n} particles"))
+    fn reason(&self) -> String {
+        format!("constant loads on {} particles", self.loads.len())
     }
-    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        let loads = scene
-            .spawns
-            .iter()
-            .filter(|b| b.load != DVec3::ZERO)
-            .flat_map(|b| b.particles.iter().map(move |p| (p.id.0, b.load)))
-            .collect();
-        world.insert_resource(ExternalLoads(loads));
-        schedule.add_systems(apply_loads.in_set(StepSet::PostForce).after(crate::bond::apply_bond_forces));
+    fn energy_input(&self) -> bool {
+        true
+    }
+    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.insert_resource(ExternalLoads(self.loads.clone()));
+        schedule.add_systems(apply_loads.in_set(PostForceSystems::Loads));
         Ok(())
     }
 }
@@ -67,19 +71,27 @@ pub fn apply_damping(c: Res<Damping>, mut q: Query<(&Velocity, &Mass, &Motion, &
 }
 
 /// Global viscous damping F −= c m v, for quasi-static settling.
-pub struct DampingPlugin;
+pub struct DampingPlugin {
+    c: f64,
+}
+
+impl DampingPlugin {
+    /// On when `solver.damping` c > 0 (1/s).
+    pub fn resolve(c: f64) -> Option<Self> {
+        (c > 0.0).then_some(DampingPlugin { c })
+    }
+}
 
 impl Plugin for DampingPlugin {
     fn name(&self) -> &'static str {
         "damping"
     }
-    fn wanted(&self, scene: &Scene) -> Option<String> {
-        let c = scene.scenario.solver.damping;
-        (c > 0.0).then(|| format!("global viscous damping c = {c} 1/s"))
+    fn reason(&self) -> String {
+        format!("global viscous damping c = {} 1/s", self.c)
     }
-    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        world.insert_resource(Damping(scene.scenario.solver.damping));
-        schedule.add_systems(apply_damping.in_set(StepSet::PostForce).after(crate::bond::apply_bond_forces).after(apply_loads));
+    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.insert_resource(Damping(self.c));
+        schedule.add_systems(apply_damping.in_set(PostForceSystems::Damping));
         Ok(())
     }
 }

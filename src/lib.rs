@@ -8,17 +8,13 @@
 
 pub mod bond;
 pub mod broad_phase;
-pub mod calibrate;
-pub mod components;
 pub mod contact;
 pub mod diagnostics;
+pub mod dissipator;
 pub mod drive;
-pub mod impact;
 pub mod integrate;
 pub mod interrupt;
-pub mod material;
 pub mod output;
-pub mod particles;
 pub mod plot;
 pub mod plugin;
 #[cfg(feature = "record")]
@@ -26,10 +22,10 @@ pub mod record;
 pub mod scenario;
 pub mod schedule;
 pub mod sim;
-pub mod solver;
 pub mod spawn;
-pub mod timestep;
+pub mod study;
 pub mod wall;
+pub mod world;
 
 pub use scenario::Scene;
 pub use sim::{RunError, Simulation};

@@ -149,7 +149,7 @@ fn main() -> ExitCode {
         Command::Estimate(args) => return estimate(args),
         Command::Plot { column, out, scale, label, title, runs } => return plot(column, out, *scale, label.as_deref(), title, runs),
         Command::Calibrate { diameter, youngs_modulus, break_force, poisson, sphere_radius, shear_ratio, write } => {
-            let targets = flexdem::calibrate::CableTargets {
+            let targets = flexdem::study::calibrate::CableTargets {
                 diameter: *diameter,
                 youngs_modulus: *youngs_modulus,
                 break_force: *break_force,
@@ -177,7 +177,7 @@ fn main() -> ExitCode {
             if let Some(out) = out {
                 scene.out_dir = out;
             }
-            let threads = threads.unwrap_or(scene.scenario.solver.threads);
+            let threads = threads.unwrap_or(scene.threads);
             // More workers than a few per core only cost time (100,000 took minutes to start).
             let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
             if threads > 4 * cores {
@@ -205,19 +205,22 @@ fn check(scene: &Scene) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    println!("scenario   {}", scene.scenario.name);
+    println!("scenario   {}", scene.name);
     println!("particles  {}   walls {}", scene.particle_count(), scene.walls.len());
     println!("Rayleigh   {:.4e} s (smallest over particle kinds)", scene.rayleigh_dt);
-    if scene.bond_dt.0.is_finite() {
-        println!("bonds      {:.4e} s (stiffness limit, set by particle {})", scene.bond_dt.0, scene.bond_dt.1);
+    for plugin in &scene.plugins {
+        if let Some(bound) = plugin.step_bound() {
+            let set_by = bound.particle.map(|p| format!(", set by particle {p}")).unwrap_or_default();
+            println!("{:<10} {:.4e} s ({} limit{set_by})", plugin.name(), bound.dt, bound.what);
+        }
     }
-    let (limit, which) = scene.binding_limit();
     println!(
-        "time step  {:.4e} s = {:.1} % of the binding {which} limit; {} steps for {} s",
+        "time step  {:.4e} s = {:.1} % of the binding {} limit; {} steps for {} s",
         scene.dt,
-        100.0 * scene.dt / limit,
+        100.0 * scene.dt / scene.binding.dt,
+        scene.binding.what,
         scene.step_count(),
-        scene.scenario.solver.duration
+        scene.duration
     );
     if !scene.walls.is_empty() {
         println!("\nwalls (the side facing the particles)");
@@ -255,7 +258,7 @@ fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
     let n = scene.particle_count() as f64;
     eprintln!(
         "{}: {} particles, dt {:.3e} s, {} steps, {} threads, output in {}",
-        scene.scenario.name,
+        scene.name,
         scene.particle_count(),
         scene.dt,
         total,
@@ -287,7 +290,7 @@ fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
     let clock = sim.clock();
     // The outputs are finished even after a failure or a stop: the series up to it are
     // what explains it.
-    let finished = sim.finish(&scene.scenario.name);
+    let finished = sim.finish(&scene.name);
     match &finished {
         Ok(files) => {
             let (plots, others): (Vec<_>, Vec<_>) = files.iter().partition(|f| f.extension().is_some_and(|e| e == "png"));
@@ -368,7 +371,7 @@ fn plot(column: &str, out: &std::path::Path, scale: f64, label: Option<&str>, ti
 }
 
 fn estimate(args: &EstimateArgs) -> ExitCode {
-    use flexdem::impact::*;
+    use flexdem::study::impact::*;
     let g = 9.81;
     let k = match (args.rankine.as_deref(), &args.angles) {
         (None, _) => EarthPressure::Coefficient(args.k),
@@ -442,8 +445,8 @@ fn estimate(args: &EstimateArgs) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-fn calibrate(t: &flexdem::calibrate::CableTargets, write: Option<&std::path::Path>) -> ExitCode {
-    use flexdem::calibrate::*;
+fn calibrate(t: &flexdem::study::calibrate::CableTargets, write: Option<&std::path::Path>) -> ExitCode {
+    use flexdem::study::calibrate::*;
     if [t.diameter, t.youngs_modulus, t.break_force, t.sphere_radius, t.shear_ratio].iter().any(|v| !(*v > 0.0 && v.is_finite()))
         || !(t.poisson > -1.0 && t.poisson < 0.5)
     {

@@ -1,20 +1,70 @@
-//! Plugins: each capability looks at the scene and adds its systems only when needed.
-//!
-//! To add a capability, write one file with a type implementing [`Plugin`] and list it in
-//! [`all_plugins`]. `flexdem check` prints every enabled plugin with its reason.
+//! The plugin trait. A plugin is resolved from its own scenario section (its `resolve`
+//! returns `None` when the scene does not need it), then builds its resources and systems
+//! from what it resolved and the shared [`BuildCtx`]. The list of plugins is the resolution
+//! pipeline, `src/scenario/resolve.rs`; `flexdem check` prints every enabled plugin with
+//! its reason and its bound on the time step.
 
-use crate::scenario::Scene;
+use crate::world::energy::EnergyTerm;
+use crate::world::index::Index;
+use crate::world::series::Diagnostic;
+use crate::world::stability::StepBound;
 use bevy_ecs::prelude::*;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
-/// A capability of the engine.
-pub trait Plugin {
+/// What every plugin's build may read besides its own resolved data.
+#[derive(Clone, Copy)]
+pub struct BuildCtx<'a> {
+    /// Names, materials and the particle summary of the scene.
+    pub index: &'a Index,
+    /// The time step, s.
+    pub dt: f64,
+    /// Steps the run's duration covers.
+    pub steps: u64,
+    /// The binding bound on the time step (the smallest of all plugins').
+    pub binding: StepBound,
+    /// Some plugin puts energy in (loads, driven particles, moving walls).
+    pub energy_input: bool,
+    /// The energy ledger is written (a Csv with the Energy series).
+    pub ledger: bool,
+    /// The folder outputs are written to.
+    pub out_dir: &'a Path,
+    /// Every enabled plugin (the diagnostics plugin asks them for their series and terms).
+    pub plugins: &'a [Arc<dyn Plugin>],
+}
+
+/// A capability of the engine, resolved for one scene.
+pub trait Plugin: Send + Sync {
     /// Short name shown by `flexdem check`.
     fn name(&self) -> &'static str;
-    /// Why the scene needs this plugin, or `None` if it does not.
-    fn wanted(&self, scene: &Scene) -> Option<String>;
-    /// Inserts resources and adds systems (each inside one [`crate::schedule::StepSet`]).
-    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String>;
+    /// Why the scene needs this plugin (shown by `flexdem check`).
+    fn reason(&self) -> String;
+    /// Its bound on the time step, if it has one (the smallest over all plugins binds).
+    fn step_bound(&self) -> Option<StepBound> {
+        None
+    }
+    /// It puts energy into the scene (work of loads, driven particles or moving walls).
+    fn energy_input(&self) -> bool {
+        false
+    }
+    /// The energy terms it keeps for the ledger (updated in [`EnergyTerms`] while the ledger
+    /// is written: `ctx.ledger`).
+    ///
+    /// [`EnergyTerms`]: crate::world::energy::EnergyTerms
+    fn energy_terms(&self) -> Vec<EnergyTerm> {
+        Vec::new()
+    }
+    /// Series it adds by itself to a `Csv` output (and so to the plots and the recording).
+    fn series(&self) -> Vec<Box<dyn Diagnostic>> {
+        Vec::new()
+    }
+    /// It only writes files (series, plots, a recording): the physics runs without it.
+    fn writes_outputs(&self) -> bool {
+        false
+    }
+    /// Inserts resources and adds systems (each inside one [`crate::schedule::Stage`] or
+    /// one of its sub-sets).
+    fn build(&self, ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String>;
     /// Creates the plugin's output files, before the first step (never by `flexdem check`).
     /// An error names the file and why it cannot be written.
     fn open_outputs(&self, _world: &mut World) -> Result<(), String> {
@@ -24,23 +74,4 @@ pub trait Plugin {
     fn finish_outputs(&self, _world: &mut World, _scenario: &str) -> Result<Vec<PathBuf>, String> {
         Ok(Vec::new())
     }
-}
-
-/// Every plugin, in build order.
-pub fn all_plugins() -> Vec<Box<dyn Plugin>> {
-    vec![
-        Box::new(crate::spawn::SpawnPlugin),
-        Box::new(crate::integrate::IntegratePlugin),
-        Box::new(crate::broad_phase::BroadPhasePlugin),
-        Box::new(crate::contact::ParticleContactPlugin),
-        Box::new(crate::wall::WallContactPlugin),
-        Box::new(crate::contact::RollingFrictionPlugin),
-        Box::new(crate::bond::BondPlugin),
-        Box::new(crate::bond::BreakagePlugin),
-        Box::new(crate::drive::LoadPlugin),
-        Box::new(crate::drive::DampingPlugin),
-        Box::new(crate::diagnostics::DiagnosticsPlugin),
-        #[cfg(feature = "record")]
-        Box::new(crate::record::RecordPlugin),
-    ]
 }

@@ -2,21 +2,25 @@
 //! sets, and the sets run in this order each step (velocity Verlet: kicks on both sides of
 //! the force stages):
 //!
-//! 1. [`StepSet::Spawn`]: particles whose start time has come enter the world.
-//! 2. [`StepSet::IntegrateFirst`]: half-kick v += (F/m + g) Δt/2, ω += T/I Δt/2; drift
+//! 1. [`Stage::Spawn`]: particles whose start time has come enter the world.
+//! 2. [`Stage::IntegrateFirst`]: half-kick v += (F/m + g) Δt/2, ω += T/I Δt/2; drift
 //!    x += v Δt; walls move; forces are cleared.
-//! 3. [`StepSet::BroadPhase`]: the Verlet neighbour list is rebuilt if some particle moved
+//! 3. [`Stage::BroadPhase`]: the Verlet neighbour list is rebuilt if some particle moved
 //!    more than half the skin.
-//! 4. [`StepSet::Contact`]: Hertz-Mindlin particle–particle, then particle–wall, then
+//! 4. [`Stage::Contact`]: Hertz-Mindlin particle–particle, then particle–wall, then
 //!    rolling friction; forces and torques are summed per particle in a fixed order.
-//! 5. [`StepSet::Bond`]: every parallel bond updates its stored force and moments, what it
+//! 5. [`Stage::Bond`]: every parallel bond updates its stored force and moments, what it
 //!    exerts, and whether its stresses reach its strength (one pass over the bonds).
-//! 6. [`StepSet::Breakage`]: the bonds that failed are removed and logged (runs only then).
-//! 7. [`StepSet::PostForce`]: the surviving bonds' forces are added to their particles, then
+//! 6. [`Stage::Breakage`]: the bonds that failed are removed and logged (runs only then).
+//! 7. [`Stage::PostForce`]: the surviving bonds' forces are added to their particles, then
 //!    constant loads and global damping (and, later, dissipators).
-//! 8. [`StepSet::IntegrateFinal`]: second half-kick, stability watchdog, clock advance.
-//! 9. [`StepSet::Diagnostics`]: series sampled at their interval.
-//! 10. [`StepSet::Record`]: a Rerun frame every recording interval (when asked for).
+//! 8. [`Stage::IntegrateFinal`]: second half-kick, stability watchdog, clock advance.
+//! 9. [`Stage::Diagnostics`]: series sampled at their interval.
+//! 10. [`Stage::Record`]: a Rerun frame every recording interval (when asked for).
+//!
+//! Inside a stage, plugins that add to the same sum take their place through the sub-sets
+//! declared below ([`SpawnSystems`], [`ContactSystems`], [`PostForceSystems`]): the order
+//! forces are added in is said here once, and no plugin names another's system.
 //!
 //! The schedule runs single-threaded with ambiguity detection as an error: systems are
 //! ordered, parallelism lives inside them (rayon), so results do not depend on threads.
@@ -33,7 +37,7 @@ pub struct Step;
 
 /// The stages of one step, in order.
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum StepSet {
+pub enum Stage {
     /// Timed insertion of particles.
     Spawn,
     /// First half-kick and drift.
@@ -56,6 +60,43 @@ pub enum StepSet {
     Record,
 }
 
+/// The old name of [`Stage`].
+#[deprecated(note = "renamed to Stage")]
+pub type StepSet = Stage;
+
+/// Places within [`Stage::Spawn`], in order.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SpawnSystems {
+    /// Particles whose start time has come.
+    Particles,
+    /// The bonds the generators made among them.
+    Bonds,
+    /// Bonds of auto-bonding rules that fire now (among the particles present).
+    AutoBonds,
+}
+
+/// Places within [`Stage::Contact`], in order: the fixed order of the force sum.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ContactSystems {
+    /// Particle–particle contacts.
+    Pairs,
+    /// Particle–wall contacts.
+    Walls,
+}
+
+/// Places within [`Stage::PostForce`], in order: the order these forces are added in.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PostForceSystems {
+    /// Forces and moments of the surviving bonds.
+    Bonds,
+    /// Constant external loads.
+    Loads,
+    /// Global viscous damping (it damps the sum of everything before it).
+    Damping,
+    /// Energy dissipators on cables.
+    Dissipators,
+}
+
 /// Present while the schedule runs as the sampling pass: nothing moves, only the
 /// Diagnostics and Record stages run (the series' and the recording's t = 0).
 #[derive(Resource, Debug, Default)]
@@ -76,31 +117,38 @@ pub fn new_step_schedule() -> Schedule {
     });
     schedule.configure_sets(
         (
-            StepSet::Spawn,
-            StepSet::IntegrateFirst,
-            StepSet::BroadPhase,
-            StepSet::Contact,
-            StepSet::Bond,
-            StepSet::Breakage,
-            StepSet::PostForce,
-            StepSet::IntegrateFinal,
-            StepSet::Diagnostics,
-            StepSet::Record,
+            Stage::Spawn,
+            Stage::IntegrateFirst,
+            Stage::BroadPhase,
+            Stage::Contact,
+            Stage::Bond,
+            Stage::Breakage,
+            Stage::PostForce,
+            Stage::IntegrateFinal,
+            Stage::Diagnostics,
+            Stage::Record,
         )
             .chain(),
     );
     schedule.configure_sets(
         (
-            StepSet::Spawn,
-            StepSet::IntegrateFirst,
-            StepSet::BroadPhase,
-            StepSet::Contact,
-            StepSet::Bond,
-            StepSet::Breakage,
-            StepSet::PostForce,
-            StepSet::IntegrateFinal,
+            Stage::Spawn,
+            Stage::IntegrateFirst,
+            Stage::BroadPhase,
+            Stage::Contact,
+            Stage::Bond,
+            Stage::Breakage,
+            Stage::PostForce,
+            Stage::IntegrateFinal,
         )
             .distributive_run_if(stepping),
+    );
+    schedule.configure_sets((SpawnSystems::Particles, SpawnSystems::Bonds, SpawnSystems::AutoBonds).chain().in_set(Stage::Spawn));
+    schedule.configure_sets((ContactSystems::Pairs, ContactSystems::Walls).chain().in_set(Stage::Contact));
+    schedule.configure_sets(
+        (PostForceSystems::Bonds, PostForceSystems::Loads, PostForceSystems::Damping, PostForceSystems::Dissipators)
+            .chain()
+            .in_set(Stage::PostForce),
     );
     schedule
 }

@@ -1,12 +1,14 @@
 //! A runnable simulation: the ECS world and the step schedule the plugins built for a scene.
 
-use crate::components::*;
+use crate::world::components::*;
 use crate::interrupt::{signal_name, StopRequest};
 use crate::output::WriteFailure;
-use crate::plugin::{all_plugins, Plugin};
+use crate::plugin::{BuildCtx, Plugin};
+use std::sync::Arc;
 use crate::scenario::Scene;
 use crate::schedule::{new_step_schedule, SamplingOnly};
-use crate::solver::{Blowup, BlowupReason, BlowupReport, Clock, SolverParams, StabilityContext};
+use crate::world::stability::{Blowup, BlowupReason, BlowupReport, StabilityContext};
+use crate::world::time::{Clock, StepParams};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use std::fmt;
@@ -104,7 +106,7 @@ pub struct Simulation {
     /// (first particle id, start time) of every spawn batch, in id order.
     spawn_times: Vec<(u32, f64)>,
     /// The enabled plugins (they open and finish their outputs).
-    plugins: Vec<Box<dyn Plugin>>,
+    plugins: Vec<Arc<dyn Plugin>>,
     /// Asks [`Simulation::run_steps`] to stop between two steps.
     stop: StopRequest,
 }
@@ -125,29 +127,37 @@ impl Simulation {
     /// inspects). Running it writes no output and has no t = 0 sample: use [`Simulation::new`].
     pub fn build(scene: &Scene) -> Result<Self, String> {
         let mut world = World::new();
-        let solver = &scene.scenario.solver;
-        world.insert_resource(SolverParams { dt: scene.dt, gravity: solver.gravity, clip: solver.normal_force });
+        world.insert_resource(StepParams { dt: scene.dt, gravity: scene.gravity });
         world.insert_resource(Clock::default());
-        world.insert_resource(scene.materials.clone());
-        world.insert_resource(scene.interactions.clone());
+        world.insert_resource(scene.index.materials.clone());
+        world.insert_resource(scene.index.interactions.clone());
         world.init_resource::<WriteFailure>();
         let mut schedule = new_step_schedule();
+        let ctx = BuildCtx {
+            index: &scene.index,
+            dt: scene.dt,
+            steps: scene.step_count(),
+            binding: scene.binding,
+            energy_input: scene.energy_input,
+            ledger: scene.ledger,
+            out_dir: &scene.out_dir,
+            plugins: &scene.plugins,
+        };
         let mut enabled = Vec::new();
-        let mut plugins = Vec::new();
-        for plugin in all_plugins() {
-            if let Some(reason) = plugin.wanted(scene) {
-                plugin.build(scene, &mut world, &mut schedule)?;
-                enabled.push((plugin.name(), reason));
-                plugins.push(plugin);
-            }
+        for plugin in &scene.plugins {
+            plugin.build(&ctx, &mut world, &mut schedule)?;
+            enabled.push((plugin.name(), plugin.reason()));
         }
         schedule.initialize(&mut world).map_err(|e| format!("the step schedule is inconsistent: {e}"))?;
-        // Particles due at t = 0 exist from the start (the Spawn stage's own function).
-        if world.contains_resource::<crate::spawn::PendingSpawns>() {
-            crate::spawn::spawn_due(&mut world);
-        }
-        let spawn_times = scene.spawns.iter().filter_map(|b| Some((b.particles.first()?.id.0, b.start_time))).collect();
-        Ok(Self { world, schedule, enabled, total_steps: scene.step_count(), spawn_times, plugins, stop: StopRequest::default() })
+        Ok(Self {
+            world,
+            schedule,
+            enabled,
+            total_steps: scene.step_count(),
+            spawn_times: scene.spawn_times.clone(),
+            plugins: scene.plugins.clone(),
+            stop: StopRequest::default(),
+        })
     }
 
     /// Runs one step.
@@ -161,7 +171,7 @@ impl Simulation {
             return Err(RunError::SpawnOverlap(message));
         }
         if let Some(mut report) = self.world.resource::<Blowup>().0.clone() {
-            let dt = self.world.resource::<SolverParams>().dt;
+            let dt = self.world.resource::<StepParams>().dt;
             let context = *self.world.resource::<StabilityContext>();
             let spawned_at = self.spawn_times.iter().rev().find(|(first, _)| *first <= report.particle).map(|s| s.1);
             report.cause = report.likely_cause(dt, &context, spawned_at);

@@ -73,7 +73,7 @@ fn axial_chain_fixed_free_frequencies() {
         let omega = 2.0 * (k_axial / mass(RHO)).sqrt() * (theta / 2.0).sin();
         // Start in the mode: velocity amplitude small against the 0.02 R gap.
         let amplitude = 0.002 * R * omega;
-        let mut q = sim.world.query::<(&flexdem::components::ParticleId, &mut flexdem::components::Velocity)>();
+        let mut q = sim.world.query::<(&flexdem::world::components::ParticleId, &mut flexdem::world::components::Velocity)>();
         for (id, mut v) in q.iter_mut(&mut sim.world) {
             v.0.x = amplitude * (id.0 as f64 * theta).sin();
         }

@@ -4,7 +4,7 @@
 mod common;
 use common::*;
 use flexdem::bond::{BondState, BrokenBonds};
-use flexdem::calibrate::{calibrate, run_tension_test, tension_test_scenario, CableTargets};
+use flexdem::study::calibrate::{calibrate, run_tension_test, tension_test_scenario, CableTargets};
 use flexdem::{Scene, Simulation};
 use std::f64::consts::PI;
 use std::path::Path;
@@ -12,7 +12,7 @@ use std::path::Path;
 #[test]
 fn table3_cable_follows_its_series_stiffness_and_cannot_break_at_the_papers_force() {
     let mut scene = Scene::load(Path::new("scenarios/cable_tension.ron")).unwrap_or_else(|e| panic!("{e}"));
-    scene.scenario.outputs.clear();
+    scene.drop_outputs();
     let mut sim = Simulation::new(&scene).unwrap();
     let steps = (0.186 / scene.dt).round() as u64; // 0.186 m of elongation at 1 m/s
     sim.run_steps(steps, |_| {}).unwrap();

@@ -40,7 +40,7 @@ fn bonded_net_is_bitwise_identical_on_one_and_two_threads() {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| {
             let mut scene = flexdem::Scene::load(std::path::Path::new("scenarios/net100.ron")).unwrap();
-            scene.scenario.outputs.clear();
+            scene.drop_outputs();
             let mut sim = flexdem::Simulation::new(&scene).unwrap();
             sim.run_steps(300, |_| {}).unwrap();
             sim.particles()

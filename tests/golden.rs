@@ -28,7 +28,7 @@ fn state_hash(particles: &[ParticleState]) -> u64 {
 }
 
 fn run(mut scene: Scene, steps: u64) -> u64 {
-    scene.scenario.outputs.clear();
+    scene.drop_outputs();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
     pool.install(|| {
         let mut sim = Simulation::new(&scene).unwrap();

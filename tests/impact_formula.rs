@@ -4,7 +4,7 @@
 //! a = 9, n = 1.2 and G = the whole debris weight (40.78 m³ × 2500 kg/m³ × g = 1000.1 kN),
 //! both of its results are reproduced within 0.35 %.
 
-use flexdem::impact::{empirical_impact_force, EarthPressure, ImpactInputs};
+use flexdem::study::impact::{empirical_impact_force, EarthPressure, ImpactInputs};
 
 fn study(velocity: f64, depth: f64) -> f64 {
     let friction_angle = 0.6f64.atan().to_degrees();
@@ -61,7 +61,7 @@ fn estimate_reads_its_inputs_from_a_run() {
     )
     .unwrap();
     let table = flexdem::diagnostics::SeriesCsv::read(&csv).unwrap();
-    let run = flexdem::impact::run_inputs(&table, "barrier", "debris", 9.81).unwrap();
+    let run = flexdem::study::impact::run_inputs(&table, "barrier", "debris", 9.81).unwrap();
     assert_eq!((run.time, run.velocity, run.depth, run.peak_force), (2.0, 4.2, 1.15, 2.0e6));
     assert!((run.width() - 13.5).abs() < 1e-12);
     assert!((run.dead_zone_weight - 1_000_100.0).abs() < 0.1);

@@ -18,7 +18,7 @@ fn rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
         z = r * 0.9999,
         w = v0 / r,
     ));
-    let dt = sim.world.resource::<flexdem::solver::SolverParams>().dt;
+    let dt = sim.world.resource::<flexdem::world::time::StepParams>().dt;
     let settle = (0.05 / dt) as u64;
     sim.run_steps(settle, |_| {}).unwrap();
     let (t0, v_a) = (sim.clock().time, sim.particles()[0].velocity.x);

@@ -11,7 +11,7 @@
 mod common;
 use common::*;
 use flexdem::bond::{elastic_energy, Bond, BondState, BondTypes};
-use flexdem::components::{Motion, ParticleId, Velocity};
+use flexdem::world::components::{Motion, ParticleId, Velocity};
 use flexdem::diagnostics::energy::kinetic_energy;
 
 fn stiff_chain(dt: &str) -> String {
@@ -32,9 +32,9 @@ fn stiff_chain(dt: &str) -> String {
 
 #[test]
 fn bond_1000x_stiffer_is_stable_at_the_binding_limit() {
-    let limit = scene(&stiff_chain("Fixed(1e-9)")).binding_limit();
-    assert_eq!(limit.1, "bond stiffness");
-    let mut sim = sim(&stiff_chain(&format!("Fixed({:e})", limit.0)));
+    let limit = scene(&stiff_chain("Fixed(1e-9)")).binding;
+    assert_eq!(limit.what, "bond stiffness");
+    let mut sim = sim(&stiff_chain(&format!("Fixed({:e})", limit.dt)));
     // Shake every cable sphere in all directions (rotation follows through the bonds).
     let mut q = sim.world.query::<(&ParticleId, &Motion, &mut Velocity)>();
     for (id, _, mut v) in q.iter_mut(&mut sim.world).filter(|p| *p.1 == Motion::Free) {
@@ -56,7 +56,7 @@ fn bond_1000x_stiffer_is_stable_at_the_binding_limit() {
         lo = lo.min(e);
         hi = hi.max(e);
         if block == 99 {
-            println!("dt {:.3e} s; energy after 1e5 steps {e:.4e} J, start {e0:.4e} J, range [{lo:.4e}, {hi:.4e}]", limit.0);
+            println!("dt {:.3e} s; energy after 1e5 steps {e:.4e} J, start {e0:.4e} J, range [{lo:.4e}, {hi:.4e}]", limit.dt);
         }
     }
     // Velocity Verlet's energy error at the limit oscillates but must not grow.

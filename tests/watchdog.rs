@@ -5,8 +5,8 @@
 
 mod common;
 use common::flexdem;
-use flexdem::components::{Particle, ParticleId, Position};
-use flexdem::solver::BlowupReason;
+use flexdem::world::components::{Particle, ParticleId, Position};
+use flexdem::world::stability::BlowupReason;
 use flexdem::RunError;
 
 /// A 1 cm sphere dropped from 0.2 m onto a plane, at `fraction` of the Rayleigh step.

@@ -2,10 +2,10 @@
 //! materials whose contact radii overlap.
 
 use super::Bond;
-use crate::components::*;
-use crate::scenario::bonds::{auto_bond_pairs, AutoBond};
-use crate::scenario::bonds::ResolvedBondTypes;
-use crate::solver::Clock;
+use crate::world::components::*;
+use super::auto_bond::{auto_bond_pairs, AutoBond};
+use super::resolve::ResolvedBondTypes;
+use crate::world::time::Clock;
 use bevy_ecs::prelude::*;
 use rustc_hash::FxHashSet;
 

@@ -9,18 +9,21 @@
 //! adds the surviving bonds' forces to their particles, each particle summing its bonds in
 //! a fixed order. Hertz-Mindlin keeps acting where bonded spheres overlap.
 
+pub mod auto_bond;
+pub mod config;
 pub mod formation;
 pub mod parallel_bond;
+mod plugin;
+pub mod resolve;
+pub mod stability;
 
+pub use plugin::{BondPlugin, BreakagePlugin, PendingBonds};
 pub use parallel_bond::{BondAction, BondLoads, BondParams, BreakCriterion, Section, Strength};
 
 use crate::broad_phase::group_starts;
-use crate::components::*;
-use crate::particles::{single_table, CHUNK};
-use crate::plugin::Plugin;
-use crate::scenario::Scene;
-use crate::schedule::StepSet;
-use crate::solver::{Clock, SolverParams};
+use crate::world::components::*;
+use crate::world::table::{single_table, CHUNK};
+use crate::world::time::{Clock, StepParams};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 pub use parallel_bond::elastic_energy;
@@ -131,7 +134,7 @@ type BondKinematicsQuery<'w, 's> =
 /// lists the bonds that now fail (in the same pass, while the loads are at hand).
 pub fn update_bonds(
     types: Res<BondTypes>,
-    solver: Res<SolverParams>,
+    solver: Res<StepParams>,
     mut failing: Option<ResMut<FailingBonds>>,
     particles: BondKinematicsQuery,
     mut bonds: Query<(&Bond, &mut BondState, &mut BondForce)>,
@@ -206,7 +209,7 @@ pub fn break_bonds(
     mut topology: ResMut<BondTopology>,
     types: Res<BondTypes>,
     clock: Res<Clock>,
-    solver: Res<SolverParams>,
+    solver: Res<StepParams>,
     mut log: ResMut<BrokenBonds>,
     bonds: Query<(Entity, &Bond, &BondState)>,
     positions: Query<&Position, With<Particle>>,
@@ -231,52 +234,5 @@ pub fn break_bonds(
         });
         commands.entity(entity[b]).despawn();
         topology.stale = true;
-    }
-}
-
-/// Parallel-bond forces; on when the scene has bonds.
-pub struct BondPlugin;
-
-impl Plugin for BondPlugin {
-    fn name(&self) -> &'static str {
-        "bond"
-    }
-    fn wanted(&self, scene: &Scene) -> Option<String> {
-        let explicit = scene.explicit_bond_count();
-        (explicit > 0 || !scene.auto_bonds.is_empty())
-            .then(|| format!("{explicit} generated bonds, {} auto-bonding rules", scene.auto_bonds.len()))
-    }
-    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        world.insert_resource(scene.bond_types.types.clone());
-        world.init_resource::<BondTopology>();
-        if !scene.auto_bonds.is_empty() {
-            world.insert_resource(formation::PendingAutoBonds { rules: scene.auto_bonds.clone(), types: scene.bond_types.clone() });
-            let pending = |p: Res<formation::PendingAutoBonds>| !p.rules.is_empty();
-            schedule.add_systems(formation::form_auto_bonds.run_if(pending).in_set(StepSet::Spawn).after(crate::spawn::spawn_due));
-        }
-        schedule.add_systems(update_bonds.in_set(StepSet::Bond));
-        schedule.add_systems(apply_bond_forces.in_set(StepSet::PostForce));
-        Ok(())
-    }
-}
-
-/// Bond failure; on when some bond type has a finite strength.
-pub struct BreakagePlugin;
-
-impl Plugin for BreakagePlugin {
-    fn name(&self) -> &'static str {
-        "breakage"
-    }
-    fn wanted(&self, scene: &Scene) -> Option<String> {
-        BondPlugin.wanted(scene)?;
-        let breakable = scene.bond_types.types.params.iter().any(|p| p.sigma_c.is_finite() || p.tau_c.is_finite());
-        breakable.then(|| "σ_max ≥ σ_c or τ_max ≥ τ_c removes a bond".to_owned())
-    }
-    fn build(&self, _scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        world.init_resource::<BrokenBonds>();
-        world.init_resource::<FailingBonds>();
-        let any_failing = |f: Res<FailingBonds>| !f.0.is_empty();
-        schedule.add_systems(break_bonds.run_if(any_failing).in_set(StepSet::Breakage));
-        Ok(())
     }
 }

@@ -7,11 +7,11 @@
 
 pub mod grid;
 
-use crate::components::{Particle, Position, Radius};
-use crate::particles::single_table;
-use crate::plugin::Plugin;
-use crate::scenario::Scene;
-use crate::schedule::StepSet;
+use crate::world::components::{Particle, Position, Radius};
+use crate::world::table::single_table;
+use crate::plugin::{BuildCtx, Plugin};
+use crate::world::index::ParticleSummary;
+use crate::schedule::Stage;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 
@@ -135,20 +135,35 @@ pub fn update_neighbor_list(mut list: ResMut<NeighborList>, particles: Query<(&P
     }
 }
 
+/// The Verlet skin, m: as given, else 0.4 × the smallest radius (0.01 m without particles).
+pub fn skin(given: Option<f64>, particles: &ParticleSummary) -> f64 {
+    given.unwrap_or(if particles.r_min.is_finite() { 0.4 * particles.r_min } else { 0.01 })
+}
+
 /// Neighbour search for particle–particle contacts.
-pub struct BroadPhasePlugin;
+pub struct BroadPhasePlugin {
+    skin: f64,
+    r_min: f64,
+    count: usize,
+}
+
+impl BroadPhasePlugin {
+    /// On when the scene has two particles or more.
+    pub fn resolve(skin: f64, particles: &ParticleSummary) -> Option<Self> {
+        (particles.count > 1).then_some(BroadPhasePlugin { skin, r_min: particles.r_min, count: particles.count })
+    }
+}
 
 impl Plugin for BroadPhasePlugin {
     fn name(&self) -> &'static str {
         "broad_phase"
     }
-    fn wanted(&self, scene: &Scene) -> Option<String> {
-        (scene.particle_count() > 1).then(|| format!("{} particles; Verlet skin {:.3e} m", scene.particle_count(), scene.skin))
+    fn reason(&self) -> String {
+        format!("{} particles; Verlet skin {:.3e} m", self.count, self.skin)
     }
-    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        let r_min = scene.spawns.iter().flat_map(|b| &b.particles).map(|p| p.radius.0).fold(f64::INFINITY, f64::min);
-        world.insert_resource(NeighborList { skin: scene.skin, r_min, ..Default::default() });
-        schedule.add_systems(update_neighbor_list.in_set(StepSet::BroadPhase));
+    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.insert_resource(NeighborList { skin: self.skin, r_min: self.r_min, ..Default::default() });
+        schedule.add_systems(update_neighbor_list.in_set(Stage::BroadPhase));
         Ok(())
     }
 }

@@ -1,7 +1,7 @@
 //! The Hertz-Mindlin no-slip contact law, EDEM form (PHYSICS.md §1). Plain functions on
 //! plain data: the particle–particle and particle–wall systems both call [`hertz_mindlin`].
 
-use crate::material::PairCoefficients;
+use crate::world::material::PairCoefficients;
 use glam::DVec3;
 
 /// Geometry and kinematics of one contact, as seen from body i.
@@ -136,7 +136,7 @@ pub fn hertz_normal_energy(e_star: f64, r_star: f64, delta_n: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::material::{InteractionProps, Material};
+    use crate::world::material::{InteractionProps, Material};
 
     fn coeffs(mu: f64, e: f64) -> PairCoefficients {
         let m = Material::new("m", 2500.0, Some(1e9), None, 0.25);

@@ -1,23 +1,26 @@
-//! Particle–particle contacts and rolling friction. Plugins: [`ParticleContactPlugin`],
-//! [`RollingFrictionPlugin`] (a flag the particle and wall contact passes read). The law itself is in [`hertz_mindlin`].
+//! Particle–particle contacts and rolling friction. Plugin: [`ParticleContactPlugin`]; the
+//! options both contact passes read are [`ContactConfig`]. The law itself is in [`hertz_mindlin`].
 //!
 //! Forces are deterministic for any thread count: pairs are grouped by their first
 //! particle, so one pass over particles evaluates each pair once, adds its share to the
 //! first particle at once and stores the second particle's share; a second pass adds those
 //! shares, for each particle in list order. No two tasks write the same memory.
 
+pub mod config;
 pub mod hertz_mindlin;
+pub mod rayleigh;
+pub mod resolve;
 
 pub use hertz_mindlin::{contact_dissipation, hertz_mindlin, ContactForce, ContactPoint, NormalForceClip};
 
 use crate::broad_phase::{NeighborList, NEW_PAIR};
-use crate::components::*;
-use crate::material::InteractionTable;
-use crate::particles::{single_table, split_by_chunks, ForceQuery, CHUNK};
-use crate::plugin::Plugin;
-use crate::scenario::Scene;
-use crate::schedule::StepSet;
-use crate::solver::SolverParams;
+use crate::world::components::*;
+use crate::world::material::InteractionTable;
+use crate::world::table::{single_table, split_by_chunks, ForceQuery, CHUNK};
+use crate::plugin::{BuildCtx, Plugin};
+use crate::world::index::ParticleSummary;
+use crate::schedule::ContactSystems;
+use crate::world::time::StepParams;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -99,8 +102,8 @@ pub fn compute_pair_contacts(
     list: Res<NeighborList>,
     mut contacts: ResMut<PairContacts>,
     table: Res<InteractionTable>,
-    solver: Res<SolverParams>,
-    rolling: Option<Res<RollingFriction>>,
+    solver: Res<StepParams>,
+    config: Res<ContactConfig>,
     mut particles: ForceQuery,
 ) {
     let Some((x, v, w, r, m, mat, motion, mut force, mut torque)) =
@@ -108,10 +111,10 @@ pub fn compute_pair_contacts(
     else {
         return;
     };
-    let rolling = rolling.is_some();
+    let rolling = config.rolling;
     let contacts = &mut *contacts;
     contacts.follow(&list);
-    let (dt, clip) = (solver.dt, solver.clip);
+    let (dt, clip) = (solver.dt, config.normal_force);
     let starts = &list.first_start;
     (
         force.bypass_change_detection().par_chunks_mut(CHUNK),
@@ -173,13 +176,13 @@ pub fn compute_pair_contacts(
 pub fn gather_pair_forces(
     list: Res<NeighborList>,
     contacts: Res<PairContacts>,
-    rolling: Option<Res<RollingFriction>>,
+    config: Res<ContactConfig>,
     mut particles: Query<(&AngularVelocity, &Radius, &mut Force, &mut Torque), With<Particle>>,
 ) {
     let Some((w, r, mut force, mut torque)) = single_table(particles.contiguous_iter_mut().expect("dense particle table")) else {
         return;
     };
-    let rolling = rolling.is_some();
+    let rolling = config.rolling;
     (force.bypass_change_detection().par_chunks_mut(CHUNK), torque.bypass_change_detection().par_chunks_mut(CHUNK))
         .into_par_iter()
         .enumerate()
@@ -204,27 +207,50 @@ pub fn gather_pair_forces(
 }
 
 /// Hertz-Mindlin between particles.
-pub struct ParticleContactPlugin;
+pub struct ParticleContactPlugin {
+    config: ContactConfig,
+}
+
+impl ParticleContactPlugin {
+    /// On when the scene has two particles or more.
+    pub fn resolve(config: ContactConfig, particles: &ParticleSummary) -> Option<Self> {
+        (particles.count > 1).then_some(ParticleContactPlugin { config })
+    }
+}
 
 impl Plugin for ParticleContactPlugin {
     fn name(&self) -> &'static str {
         "particle_contact"
     }
-    fn wanted(&self, scene: &Scene) -> Option<String> {
-        (scene.particle_count() > 1).then(|| "Hertz-Mindlin no-slip between particles".to_owned())
+    fn reason(&self) -> String {
+        let rolling = if self.config.rolling { ", with rolling friction" } else { "" };
+        format!("Hertz-Mindlin no-slip between particles{rolling}")
     }
-    fn build(&self, _scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.insert_resource(self.config);
         world.init_resource::<PairContacts>();
-        schedule.add_systems((compute_pair_contacts, gather_pair_forces).chain().in_set(StepSet::Contact));
+        schedule.add_systems((compute_pair_contacts, gather_pair_forces).chain().in_set(ContactSystems::Pairs));
         Ok(())
     }
 }
 
-/// Marks that the contact passes apply EDEM's rolling friction: each contact adds the
-/// constant directional torque τ_i = −μ_r F_n R_i ω̂_i (PHYSICS.md §1). It is summed where
-/// the contact is evaluated (one pass, no second walk over the neighbour list).
-#[derive(Resource, Debug, Default)]
-pub struct RollingFriction;
+/// The options both contact passes (particle–particle and particle–wall) read.
+#[derive(Resource, Clone, Copy, Debug)]
+pub struct ContactConfig {
+    /// How the normal force is clipped (default: unclipped, as EDEM).
+    pub normal_force: NormalForceClip,
+    /// EDEM's rolling friction is applied: each contact adds the constant directional
+    /// torque τ_i = −μ_r F_n R_i ω̂_i (PHYSICS.md §1), summed where the contact is evaluated
+    /// (one pass, no second walk over the neighbour list). On when some interaction has μ_r > 0.
+    pub rolling: bool,
+}
+
+impl ContactConfig {
+    /// The options: the clip the scenario asks for; rolling friction where the table has it.
+    pub fn new(normal_force: NormalForceClip, table: &InteractionTable) -> Self {
+        ContactConfig { normal_force, rolling: table.any_rolling_friction() }
+    }
+}
 
 /// The rolling-friction torque on a particle of radius `r` spinning at `w` from a summed
 /// load Σ μ_r F_n, N·m.
@@ -232,21 +258,4 @@ pub struct RollingFriction;
 pub fn rolling_torque(load: f64, r: f64, w: DVec3) -> DVec3 {
     let speed = w.length();
     if load > 0.0 && speed > 0.0 { -(load * r / speed) * w } else { DVec3::ZERO }
-}
-
-/// Rolling friction, only when some interaction has μ_r > 0.
-pub struct RollingFrictionPlugin;
-
-impl Plugin for RollingFrictionPlugin {
-    fn name(&self) -> &'static str {
-        "rolling_friction"
-    }
-    fn wanted(&self, scene: &Scene) -> Option<String> {
-        (scene.particle_count() > 0 && scene.interactions.any_rolling_friction())
-            .then(|| "some interaction has rolling_friction > 0".to_owned())
-    }
-    fn build(&self, _scene: &Scene, world: &mut World, _schedule: &mut Schedule) -> Result<(), String> {
-        world.init_resource::<RollingFriction>();
-        Ok(())
-    }
 }

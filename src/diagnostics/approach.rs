@@ -3,7 +3,7 @@
 //! impact formula, paper eqs 4–10; at the end of a run, the deposit height at the barrier).
 
 use super::{Column, Diagnostic};
-use crate::components::*;
+use crate::world::components::*;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rustc_hash::FxHashMap;

@@ -2,7 +2,7 @@
 //! inside a region (upstream of the structure) over the group's whole mass.
 
 use super::{Column, Diagnostic};
-use crate::components::*;
+use crate::world::components::*;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 

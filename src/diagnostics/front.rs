@@ -3,7 +3,7 @@
 //! front velocity ≈ 11 m/s and mean velocity 4.2 m/s).
 
 use super::{Column, Diagnostic};
-use crate::components::*;
+use crate::world::components::*;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 

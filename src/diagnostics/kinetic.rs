@@ -2,8 +2,8 @@
 //! group's kinetic energy at the start of impact (paper §4.3).
 
 use super::{energy::kinetic_energy, for_each_target_contact, Column, Diagnostic, Targets};
-use crate::components::*;
-use crate::solver::Clock;
+use crate::world::components::*;
+use crate::world::time::Clock;
 use bevy_ecs::prelude::*;
 
 /// E_t (translational), E_r (rotational), W_k and the impact time of one group.

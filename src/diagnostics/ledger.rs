@@ -12,12 +12,13 @@
 use super::{Column, Diagnostic};
 use crate::bond::{elastic_energy, Bond, BondState, BondTypes, BrokenBonds};
 use crate::broad_phase::NeighborList;
-use crate::components::*;
+use crate::world::components::*;
 use crate::contact::hertz_mindlin::{hertz_normal_energy, tangential_energy};
-use crate::contact::{contact_dissipation, pair_point, ContactPoint, PairBody, PairContacts, RollingFriction};
+use crate::contact::{contact_dissipation, pair_point, ContactPoint, PairBody, PairContacts, ContactConfig};
 use crate::drive::{Damping, ExternalLoads};
-use crate::material::InteractionTable;
-use crate::solver::SolverParams;
+use crate::world::energy::{EnergyTerm, EnergyTerms};
+use crate::world::material::InteractionTable;
+use crate::world::time::StepParams;
 use crate::wall::{Wall, WallContacts, WallIndex};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -46,7 +47,7 @@ pub struct LedgerTotals {
 /// are the ledger's reference, not an entry. Measured at the end of the entering step: in
 /// free flight velocity Verlet keeps kinetic plus potential energy exactly.
 pub fn count_entered_energy(world: &mut World) {
-    let g = world.resource::<SolverParams>().gravity;
+    let g = world.resource::<StepParams>().gravity;
     let counted = world.resource::<LedgerTotals>().counted;
     let mut q = world.query_filtered::<(&ParticleId, &Position, &Velocity, &AngularVelocity, &Mass, &MomentOfInertia, &Motion), With<Particle>>();
     let (mut entered, mut count) = (0.0, 0u32);
@@ -79,7 +80,7 @@ struct Bodies {
 
 fn bodies(world: &mut World) -> Bodies {
     let (dt, g) = {
-        let s = world.resource::<SolverParams>();
+        let s = world.resource::<StepParams>();
         (s.dt, s.gravity)
     };
     type Row<'a> = (&'a ParticleId, &'a Position, &'a Velocity, &'a AngularVelocity, &'a Radius, &'a Mass, &'a MomentOfInertia, &'a MaterialIndex, &'a Motion, &'a Force, &'a Torque);
@@ -119,7 +120,7 @@ impl Bodies {
 
 /// What the ledger needs of one touching contact.
 struct Touch<'a> {
-    c: &'a crate::material::PairCoefficients,
+    c: &'a crate::world::material::PairCoefficients,
     /// The contact as the force law saw it (mid-step velocities).
     point: ContactPoint,
     /// Relative velocity at the end of the step.
@@ -181,8 +182,8 @@ fn wall_velocities(world: &mut World) -> Vec<DVec3> {
 /// asks for the ledger).
 pub fn accumulate_energy_ledger(world: &mut World) {
     let b = bodies(world);
-    let dt = world.resource::<SolverParams>().dt;
-    let rolling = world.contains_resource::<RollingFriction>();
+    let dt = world.resource::<StepParams>().dt;
+    let rolling = world.get_resource::<ContactConfig>().is_some_and(|c| c.rolling);
     let walls = wall_velocities(world);
     let mut step = LedgerTotals::default();
     for_each_contact(world, &b, &walls, |t| {
@@ -252,7 +253,7 @@ impl HeldEnergy {
 /// What the scene holds now: kinetic, potential and elastic energy.
 pub fn held_energy(world: &mut World) -> HeldEnergy {
     let b = bodies(world);
-    let g = world.resource::<SolverParams>().gravity;
+    let g = world.resource::<StepParams>().gravity;
     let mut q = world.query_filtered::<(&ParticleId, &MomentOfInertia), With<Particle>>();
     let mut kinetic = 0.0;
     let mut potential = 0.0;
@@ -284,12 +285,21 @@ pub fn held_energy(world: &mut World) -> HeldEnergy {
 pub struct EnergyLedger {
     start: Option<f64>,
     scale: f64,
+    /// Names of the terms other plugins registered (their columns come before the closure).
+    terms: Vec<String>,
+}
+
+impl EnergyLedger {
+    /// The ledger with the terms the plugins registered.
+    pub fn new(terms: &[EnergyTerm]) -> Self {
+        EnergyLedger { terms: terms.iter().map(|t| t.name.clone()).collect(), ..Default::default() }
+    }
 }
 
 impl Diagnostic for EnergyLedger {
     fn columns(&self) -> Vec<Column> {
-        let mut c: Vec<Column> = ["kinetic", "potential", "contact_elastic", "bond_elastic", "damping", "friction", "rolling", "global_damping", "broken_bonds", "input", "entered", "closure_error"]
-            .iter()
+        let built_in = ["kinetic", "potential", "contact_elastic", "bond_elastic", "damping", "friction", "rolling", "global_damping", "broken_bonds", "input", "entered"];
+        let mut c: Vec<Column> = built_in.iter().map(|n| n.to_string()).chain(self.terms.iter().cloned()).chain(["closure_error".to_owned()])
             .map(|n| Column::new(format!("energy_{n}"), "J"))
             .collect();
         c.push(Column::new("energy_closure_relative", ""));
@@ -300,13 +310,18 @@ impl Diagnostic for EnergyLedger {
         let HeldEnergy { kinetic, potential, contact, bond } = held_energy(world);
         let broken = world.get_resource::<BrokenBonds>().map_or(0.0, |l| l.0.iter().map(|b| b.energy).sum());
         let t = world.get_resource::<LedgerTotals>().copied().unwrap_or_default();
+        let terms = world.get_resource::<EnergyTerms>().cloned().unwrap_or_default();
         let held = kinetic + potential + contact + bond;
         let lost = t.damping + t.friction + t.rolling + t.global_damping + broken;
-        let total = held + lost - t.input - t.entered;
+        let total = held + lost - t.input - t.entered + terms.balance();
         let start = *self.start.get_or_insert(total);
         // The scale of the closure: the largest energy that has been in play so far.
-        self.scale = self.scale.max(kinetic + contact + bond + lost + t.input.abs());
+        let registered: f64 = terms.0.iter().map(|t| t.value.abs()).sum();
+        self.scale = self.scale.max(kinetic + contact + bond + lost + t.input.abs() + registered);
         let error = total - start;
-        vec![kinetic, potential, contact, bond, t.damping, t.friction, t.rolling, t.global_damping, broken, t.input, t.entered, error, error / self.scale.max(f64::MIN_POSITIVE)]
+        let mut row = vec![kinetic, potential, contact, bond, t.damping, t.friction, t.rolling, t.global_damping, broken, t.input, t.entered];
+        row.extend(self.terms.iter().map(|name| terms.0.iter().find(|t| &t.name == name).map_or(0.0, |t| t.value)));
+        row.extend([error, error / self.scale.max(f64::MIN_POSITIVE)]);
+        row
     }
 }

@@ -6,27 +6,33 @@
 //! Every diagnostic writes its columns into the [`SeriesTable`]; the systems run in the
 //! order of the scenario's list, then the row is committed.
 
+pub mod config;
 pub mod energy;
 pub mod kinetic;
 pub mod approach;
 pub mod dead_zone;
 pub mod front;
 pub mod ledger;
+pub mod resolve;
 pub mod series;
 pub mod structure_force;
 pub mod tension;
 
-pub use series::{Column, SeriesCsv, SeriesTable};
+pub use crate::world::series::{Column, Diagnostic};
+pub use series::{SeriesCsv, SeriesTable};
 
 use crate::bond::{BondState, BondTypes, BrokenBonds};
 use crate::broad_phase::NeighborList;
-use crate::components::*;
+use crate::world::components::*;
 use crate::contact::PairContacts;
 use crate::output::WriteFailure;
-use crate::plugin::Plugin;
-use crate::scenario::{OutputSpec, Scene, SeriesSpec};
-use crate::schedule::{stepping, SamplingOnly, StepSet};
-use crate::solver::{Clock, SolverParams};
+use crate::plugin::{BuildCtx, Plugin};
+use crate::world::energy::{EnergyTerm, EnergyTerms};
+use crate::world::index::Index;
+use std::path::PathBuf;
+use config::{OutputSpec, SeriesSpec};
+use crate::schedule::{stepping, SamplingOnly, Stage};
+use crate::world::time::Clock;
 use crate::wall::WallContacts;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -83,18 +89,6 @@ pub fn group_span(world: &mut World, groups: (u16, u16)) -> f64 {
     centroid(0).distance(centroid(1))
 }
 
-/// A diagnostic: the columns it adds and how it measures them.
-pub trait Diagnostic: Send + Sync + 'static {
-    /// Its columns, in order.
-    fn columns(&self) -> Vec<Column>;
-    /// One value per column, measured now.
-    fn sample(&mut self, world: &mut World) -> Vec<f64>;
-    /// Name of its system (`flexdem check` lists it): by default its first column's.
-    fn name(&self) -> String {
-        self.columns().first().map_or_else(|| "series".to_owned(), |c| c.name.clone())
-    }
-}
-
 /// The scene-wide series: kinetic energies, contact counts, bonds, an optional span.
 struct Global {
     bonds: bool,
@@ -146,10 +140,10 @@ pub struct Targets {
 
 impl Targets {
     /// Resolves names of groups or walls (checked when the scene was resolved).
-    pub fn new(scene: &Scene, names: &[String]) -> Result<Self, String> {
-        let mut t = Targets { groups: vec![false; scene.groups.len()], walls: vec![false; scene.walls.len()] };
+    pub fn new(index: &Index, names: &[String]) -> Result<Self, String> {
+        let mut t = Targets { groups: vec![false; index.groups.len()], walls: vec![false; index.walls.len()] };
         for name in names {
-            match (scene.groups.iter().position(|g| g == name), scene.walls.iter().position(|w| &w.name == name)) {
+            match (index.groups.iter().position(|g| g == name), index.walls.iter().position(|w| w == name)) {
                 (Some(g), _) => t.groups[g] = true,
                 (None, Some(w)) => t.walls[w] = true,
                 (None, None) => return Err(format!("\"{name}\" is neither a group nor a wall")),
@@ -208,33 +202,33 @@ pub fn for_each_target_contact(world: &mut World, group: u16, targets: &Targets,
 }
 
 /// The group index of a name (checked when the scene was resolved).
-pub fn group_index(scene: &Scene, name: &str) -> Result<u16, String> {
-    scene.groups.iter().position(|g| g == name).map(|g| g as u16).ok_or_else(|| {
-        format!("a diagnostic names the group \"{name}\", but no generator has that name (groups: {:?})", scene.groups)
+pub fn group_index(index: &Index, name: &str) -> Result<u16, String> {
+    index.group(name).ok_or_else(|| {
+        format!("a diagnostic names the group \"{name}\", but no generator has that name (groups: {:?})", index.groups)
     })
 }
 
-fn build_diagnostic(spec: &SeriesSpec, scene: &Scene) -> Result<Box<dyn Diagnostic>, String> {
+fn build_diagnostic(spec: &SeriesSpec, index: &Index, terms: &[EnergyTerm]) -> Result<Box<dyn Diagnostic>, String> {
     Ok(match spec {
         SeriesSpec::Kinetic { group, impact } => {
-            Box::new(kinetic::GroupKinetic::new(group, group_index(scene, group)?, Targets::new(scene, impact)?))
+            Box::new(kinetic::GroupKinetic::new(group, group_index(index, group)?, Targets::new(index, impact)?))
         }
         SeriesSpec::DeadZone { group, min, max, rest_speed } => {
-            Box::new(dead_zone::DeadZone { name: group.clone(), group: group_index(scene, group)?, min: *min, max: *max, rest_speed: *rest_speed })
+            Box::new(dead_zone::DeadZone { name: group.clone(), group: group_index(index, group)?, min: *min, max: *max, rest_speed: *rest_speed })
         }
         SeriesSpec::Approach { group, min, max } => {
-            Box::new(approach::Approach { name: group.clone(), group: group_index(scene, group)?, min: *min, max: *max })
+            Box::new(approach::Approach { name: group.clone(), group: group_index(index, group)?, min: *min, max: *max })
         }
-        SeriesSpec::Energy => Box::new(ledger::EnergyLedger::default()),
+        SeriesSpec::Energy => Box::new(ledger::EnergyLedger::new(terms)),
         SeriesSpec::Front { group, direction } => {
-            Box::new(front::Front { name: group.clone(), group: group_index(scene, group)?, direction: direction.normalize() })
+            Box::new(front::Front { name: group.clone(), group: group_index(index, group)?, direction: direction.normalize() })
         }
-        SeriesSpec::Cable { group, direction } => Box::new(tension::CableTension::new(group, group_index(scene, group)?, *direction)),
-        SeriesSpec::Mesh { group } => Box::new(tension::MeshTension { name: group.clone(), group: group_index(scene, group)? }),
+        SeriesSpec::Cable { group, direction } => Box::new(tension::CableTension::new(group, group_index(index, group)?, *direction)),
+        SeriesSpec::Mesh { group } => Box::new(tension::MeshTension { name: group.clone(), group: group_index(index, group)? }),
         SeriesSpec::Force { name, group, on, normal, area_cell } => Box::new(structure_force::StructureForce {
             name: name.clone(),
-            group: group_index(scene, group)?,
-            targets: Targets::new(scene, on)?,
+            group: group_index(index, group)?,
+            targets: Targets::new(index, on)?,
             normal: normal.normalize(),
             area_cell: *area_cell,
         }),
@@ -261,45 +255,63 @@ fn commit_row(clock: Res<Clock>, mut table: ResMut<SeriesTable>, mut failure: Re
     }
 }
 
-/// The scenario's `Csv` output: file, interval, span, series.
-type CsvOutput<'a> = (&'a String, f64, &'a Option<(String, String)>, &'a Vec<SeriesSpec>);
-
-fn csv_output(scene: &Scene) -> Option<CsvOutput<'_>> {
-    scene.scenario.outputs.iter().find_map(|o| match o {
-        OutputSpec::Csv { file, interval, span, series } => Some((file, *interval, span, series)),
-        _ => None,
-    })
+/// Time series, CSV, summary and plots.
+pub struct DiagnosticsPlugin {
+    file: PathBuf,
+    interval: f64,
+    span: Option<(String, String)>,
+    series: Vec<SeriesSpec>,
+    plot_dir: Option<PathBuf>,
+    bonds: bool,
 }
 
-/// Time series, CSV, summary and plots.
-pub struct DiagnosticsPlugin;
+impl DiagnosticsPlugin {
+    /// On when the outputs have a `Csv` (its paths are inside the output folder); `bonds`
+    /// adds the bond columns to the global series.
+    pub fn resolve(outputs: &[OutputSpec], bonds: bool) -> Option<Self> {
+        let (file, interval, span, series) = outputs.iter().find_map(|o| match o {
+            OutputSpec::Csv { file, interval, span, series } => Some((file, *interval, span, series)),
+            _ => None,
+        })?;
+        let plot_dir = outputs.iter().find_map(|o| match o {
+            OutputSpec::Plots { dir } => Some(PathBuf::from(dir)),
+            _ => None,
+        });
+        Some(DiagnosticsPlugin { file: PathBuf::from(file), interval, span: span.clone(), series: series.clone(), plot_dir, bonds })
+    }
+
+    /// The energy ledger is among the series.
+    pub fn ledger(&self) -> bool {
+        self.series.iter().any(|s| matches!(s, SeriesSpec::Energy))
+    }
+}
 
 impl Plugin for DiagnosticsPlugin {
     fn name(&self) -> &'static str {
         "diagnostics"
     }
-    fn wanted(&self, scene: &Scene) -> Option<String> {
-        csv_output(scene).map(|(file, interval, _, series)| format!("{file} every {interval} s, {} series", series.len()))
+    fn writes_outputs(&self) -> bool {
+        true
     }
-    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        let Some((file, interval, span, specs)) = csv_output(scene) else {
-            return Ok(());
-        };
-        let span = match span {
-            Some((a, b)) => Some((group_index(scene, a)?, group_index(scene, b)?)),
+    fn reason(&self) -> String {
+        let file = self.file.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+        format!("{file} every {} s, {} series", self.interval, self.series.len())
+    }
+    fn build(&self, ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        let index = ctx.index;
+        let span = match &self.span {
+            Some((a, b)) => Some((group_index(index, a)?, group_index(index, b)?)),
             None => None,
         };
-        let bonds = crate::bond::BondPlugin.wanted(scene).is_some();
-        let mut diagnostics: Vec<Box<dyn Diagnostic>> = vec![Box::new(Global { bonds, span })];
-        for spec in specs {
-            diagnostics.push(build_diagnostic(spec, scene)?);
+        let mut diagnostics: Vec<Box<dyn Diagnostic>> = vec![Box::new(Global { bonds: self.bonds, span })];
+        // Energy terms and series the other plugins bring (a dissipator's, say).
+        let terms: Vec<EnergyTerm> = ctx.plugins.iter().flat_map(|p| p.energy_terms()).collect();
+        for spec in &self.series {
+            diagnostics.push(build_diagnostic(spec, index, &terms)?);
         }
-        let dt = world.resource::<SolverParams>().dt;
-        let mut table = SeriesTable::new(scene.out_dir.join(file), (interval / dt).round() as u64);
-        table.plot_dir = scene.scenario.outputs.iter().find_map(|o| match o {
-            OutputSpec::Plots { dir } => Some(scene.out_dir.join(dir)),
-            _ => None,
-        });
+        diagnostics.extend(ctx.plugins.iter().flat_map(|p| p.series()));
+        let mut table = SeriesTable::new(ctx.out_dir.join(&self.file), (self.interval / ctx.dt).round() as u64);
+        table.plot_dir = self.plot_dir.as_ref().map(|dir| ctx.out_dir.join(dir));
         let count = diagnostics.len();
         for (slot, mut d) in diagnostics.into_iter().enumerate() {
             let columns = d.columns();
@@ -313,19 +325,20 @@ impl Plugin for DiagnosticsPlugin {
                 world.resource_mut::<SeriesTable>().current[first..first + values.len()].copy_from_slice(&values);
             })
             .with_name(name);
-            schedule.configure_sets(SeriesSlot(slot).in_set(StepSet::Diagnostics));
+            schedule.configure_sets(SeriesSlot(slot).in_set(Stage::Diagnostics));
             if slot > 0 {
                 schedule.configure_sets(SeriesSlot(slot).after(SeriesSlot(slot - 1)));
             }
             schedule.add_systems(system.run_if(sample_due).in_set(SeriesSlot(slot)));
         }
-        schedule.configure_sets(SeriesSlot(count).in_set(StepSet::Diagnostics).after(SeriesSlot(count - 1)));
-        if specs.iter().any(|s| matches!(s, SeriesSpec::Energy)) {
+        schedule.configure_sets(SeriesSlot(count).in_set(Stage::Diagnostics).after(SeriesSlot(count - 1)));
+        if self.ledger() {
             world.init_resource::<ledger::LedgerTotals>();
+            world.insert_resource(EnergyTerms(terms));
             // Losses and input accrue over a step; entering particles are counted in the
             // sampling pass too (at t = 0 it sets which particles are the reference).
             let ledger = (ledger::accumulate_energy_ledger.run_if(stepping), ledger::count_entered_energy).chain();
-            schedule.add_systems(ledger.in_set(StepSet::Diagnostics).before(SeriesSlot(0)));
+            schedule.add_systems(ledger.in_set(Stage::Diagnostics).before(SeriesSlot(0)));
         }
         schedule.add_systems(commit_row.run_if(sample_due).in_set(SeriesSlot(count)));
         world.insert_resource(table);

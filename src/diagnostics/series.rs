@@ -1,33 +1,12 @@
 //! The table every diagnostic writes its columns into: one row per sampling interval,
 //! kept in memory (for the summary and the plots) and streamed to the CSV file.
 
+pub use crate::world::series::Column;
 use bevy_ecs::prelude::*;
 use serde::Serialize;
 use std::fs::File;
 use std::io::{Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
-
-/// One column: a name and its unit ("" for a ratio or a count).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Column {
-    /// Name, e.g. `Cab5_max_tension`.
-    pub name: String,
-    /// SI unit, e.g. `N`.
-    pub unit: &'static str,
-}
-
-impl Column {
-    /// A column of a quantity in `unit`.
-    pub fn new(name: impl Into<String>, unit: &'static str) -> Self {
-        Self { name: name.into(), unit }
-    }
-
-    /// CSV header cell and Rerun entity name: `name_unit` (`name` alone without a unit),
-    /// the unit spelled in ASCII without a slash (`m2`, `m_per_s`).
-    pub fn header(&self) -> String {
-        if self.unit.is_empty() { self.name.clone() } else { format!("{}_{}", self.name, self.unit.replace('²', "2").replace('/', "_per_")) }
-    }
-}
 
 /// A series CSV read back: its header cells and rows.
 #[derive(Clone, Debug, PartialEq)]

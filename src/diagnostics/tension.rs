@@ -5,7 +5,7 @@
 use super::{by_id, Column, Diagnostic};
 use crate::bond::parallel_bond::bond_action;
 use crate::bond::{Bond, BondState};
-use crate::components::*;
+use crate::world::components::*;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 

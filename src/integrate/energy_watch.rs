@@ -7,8 +7,9 @@
 //! the displacement check. The losses are the slack of the bound, so it never fires on a
 //! sound run; it is sampled every [`EnergyWatch::every`] steps.
 
-use crate::components::*;
-use crate::solver::{Blowup, BlowupReason, BlowupReport, Clock, SolverParams};
+use crate::world::components::*;
+use crate::world::stability::{Blowup, BlowupReason, BlowupReport};
+use crate::world::time::{Clock, StepParams};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 
@@ -50,7 +51,7 @@ impl EnergyWatch {
 /// Samples the held energy and stops the run when the scene holds more than it may.
 pub fn watch_energy(world: &mut World) {
     let held = crate::diagnostics::ledger::held_energy(world);
-    let g = world.resource::<SolverParams>().gravity;
+    let g = world.resource::<StepParams>().gravity;
     let seen = world.resource::<EnergyWatch>().seen;
     let mut q = world.query_filtered::<(&ParticleId, &Position, &Velocity, &AngularVelocity, &Mass, &MomentOfInertia, &Motion), With<Particle>>();
     let (mut entered, mut count, mut fastest) = (0.0, 0u32, (0u32, DVec3::ZERO, DVec3::ZERO));
@@ -76,7 +77,7 @@ pub fn watch_energy(world: &mut World) {
     };
     if excess > tolerance && world.resource::<Blowup>().0.is_none() {
         let clock = *world.resource::<Clock>();
-        let dt = world.resource::<SolverParams>().dt;
+        let dt = world.resource::<StepParams>().dt;
         world.resource_mut::<Blowup>().0 = Some(BlowupReport {
             reason: BlowupReason::EnergyCreated { excess },
             particle: fastest.0,

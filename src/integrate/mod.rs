@@ -7,12 +7,12 @@
 
 pub mod energy_watch;
 
-use crate::components::*;
-use crate::particles::{single_table, CHUNK};
-use crate::plugin::Plugin;
-use crate::scenario::Scene;
-use crate::schedule::StepSet;
-use crate::solver::{Blowup, BlowupReason, BlowupReport, Clock, SolverParams, StabilityContext};
+use crate::world::components::*;
+use crate::world::table::{single_table, CHUNK};
+use crate::plugin::{BuildCtx, Plugin};
+use crate::schedule::Stage;
+use crate::world::stability::{Blowup, BlowupReason, BlowupReport, StabilityContext};
+use crate::world::time::{Clock, StepParams};
 use energy_watch::{watch_energy, EnergyWatch};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -41,7 +41,7 @@ type KickQuery<'w, 's> = Query<
 >;
 
 /// First half-kick, drift, and clearing of forces.
-pub fn kick_and_drift(solver: Res<SolverParams>, mut particles: KickQuery) {
+pub fn kick_and_drift(solver: Res<StepParams>, mut particles: KickQuery) {
     let Some((mut x, mut v, mut w, mut f, mut t, m, inertia, motion)) =
         single_table(particles.contiguous_iter_mut().expect("dense particle table"))
     else {
@@ -104,7 +104,7 @@ pub struct StepDistanceLimit(pub f64);
 /// Second half-kick and the stability watchdog: records the first particle whose state is
 /// non-finite or which moved more than [`StepDistanceLimit`] in one step.
 pub fn final_kick(
-    solver: Res<SolverParams>,
+    solver: Res<StepParams>,
     clock: Res<Clock>,
     limit: Res<StepDistanceLimit>,
     mut blowup: ResMut<Blowup>,
@@ -162,49 +162,46 @@ pub const ENERGY_WATCH_EVERY: u64 = 250;
 /// velocity Verlet's own error inside a contact (≈ 3 % at 20 % of the Rayleigh step).
 pub const ENERGY_WATCH_TOLERANCE: f64 = 0.05;
 
-/// The energy watch needs the input work: without the energy ledger, only scenes without
-/// loads, driven particles or moving walls can be watched.
-fn energy_watch_possible(scene: &Scene) -> bool {
-    let ledger = scene.scenario.outputs.iter().any(|o| {
-        matches!(o, crate::scenario::OutputSpec::Csv { series, .. } if series.iter().any(|s| matches!(s, crate::scenario::SeriesSpec::Energy)))
-    });
-    let loads = scene.spawns.iter().any(|b| b.load != DVec3::ZERO);
-    let driven = scene.spawns.iter().flat_map(|b| &b.particles).any(|p| p.motion == Motion::Driven);
-    let moving_walls = scene.walls.iter().any(|w| w.velocity != DVec3::ZERO);
-    ledger || !(loads || driven || moving_walls)
-}
-
 /// Advances simulated time by one step.
-pub fn advance_clock(solver: Res<SolverParams>, mut clock: ResMut<Clock>) {
+pub fn advance_clock(solver: Res<StepParams>, mut clock: ResMut<Clock>) {
     clock.step += 1;
     clock.time = clock.step as f64 * solver.dt;
 }
 
 /// Time integration; always on.
-pub struct IntegratePlugin;
+pub struct IntegratePlugin {
+    damping: f64,
+}
+
+impl IntegratePlugin {
+    /// Velocity Verlet; `damping` (c, 1/s) is what the watchdog names among the causes.
+    pub fn new(damping: f64) -> Self {
+        IntegratePlugin { damping }
+    }
+}
 
 impl Plugin for IntegratePlugin {
     fn name(&self) -> &'static str {
         "integrate"
     }
-    fn wanted(&self, scene: &Scene) -> Option<String> {
-        Some(format!("velocity Verlet, dt = {:.4e} s", scene.dt))
+    fn reason(&self) -> String {
+        "velocity Verlet".to_owned()
     }
-    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+    fn build(&self, ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
         world.init_resource::<Blowup>();
-        let r_min = scene.spawns.iter().flat_map(|b| &b.particles).map(|p| p.radius.0).fold(f64::INFINITY, f64::min);
-        world.insert_resource(StepDistanceLimit(r_min));
-        let (limit, which) = scene.binding_limit();
-        world.insert_resource(StabilityContext { limit, which, damping: scene.scenario.solver.damping });
-        schedule.add_systems(kick_and_drift.in_set(StepSet::IntegrateFirst));
-        if energy_watch_possible(scene) {
+        world.insert_resource(StepDistanceLimit(ctx.index.particles.r_min));
+        world.insert_resource(StabilityContext { limit: ctx.binding.dt, which: ctx.binding.what, damping: self.damping });
+        schedule.add_systems(kick_and_drift.in_set(Stage::IntegrateFirst));
+        // The energy watch needs the input work: without the energy ledger, only scenes
+        // without loads, driven particles or moving walls can be watched.
+        if ctx.ledger || !ctx.energy_input {
             // At least 100 samples over a short run, one every 250 steps over a long one.
-            let every = (scene.step_count() / 100).clamp(1, ENERGY_WATCH_EVERY);
+            let every = (ctx.steps / 100).clamp(1, ENERGY_WATCH_EVERY);
             world.insert_resource(EnergyWatch::new(every, ENERGY_WATCH_TOLERANCE));
             let due = |clock: Res<Clock>, watch: Res<EnergyWatch>| clock.step % watch.every == 0;
-            schedule.add_systems((final_kick, watch_energy.run_if(due), advance_clock).chain().in_set(StepSet::IntegrateFinal));
+            schedule.add_systems((final_kick, watch_energy.run_if(due), advance_clock).chain().in_set(Stage::IntegrateFinal));
         } else {
-            schedule.add_systems((final_kick, advance_clock).chain().in_set(StepSet::IntegrateFinal));
+            schedule.add_systems((final_kick, advance_clock).chain().in_set(Stage::IntegrateFinal));
         }
         Ok(())
     }

@@ -19,13 +19,14 @@ mod colors;
 mod layout;
 
 use crate::bond::{Bond, BondState, BrokenBonds};
-use crate::components::*;
+use crate::world::components::*;
 use crate::diagnostics::{bond_sample, global_sample, SeriesTable};
 use crate::output::WriteFailure;
-use crate::plugin::Plugin;
-use crate::scenario::{OutputSpec, Scene};
-use crate::schedule::{SamplingOnly, StepSet};
-use crate::solver::{Clock, SolverParams};
+use crate::plugin::{BuildCtx, Plugin};
+use crate::diagnostics::config::OutputSpec;
+use std::path::PathBuf;
+use crate::schedule::{SamplingOnly, Stage};
+use crate::world::time::Clock;
 use crate::wall::{Wall, WallOffset, WallShape};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -172,28 +173,39 @@ pub fn record_series(clock: Res<Clock>, table: Option<Res<SeriesTable>>, recorde
     }
 }
 
-/// The scenario's `Rrd` output: file, interval, max speed, max tension.
-fn rrd_output(scene: &Scene) -> Option<(String, f64, Option<f64>, Option<f64>)> {
-    scene.scenario.outputs.iter().find_map(|o| match o {
-        OutputSpec::Rrd { file, interval, max_speed, max_tension } => Some((file.clone(), *interval, *max_speed, *max_tension)),
-        _ => None,
-    })
+/// The Rerun recorder; on when the scenario asks for an `Rrd` output.
+pub struct RecordPlugin {
+    path: PathBuf,
+    interval: f64,
+    max_speed: Option<f64>,
+    max_tension: Option<f64>,
 }
 
-/// The Rerun recorder; on when the scenario asks for an `Rrd` output.
-pub struct RecordPlugin;
+impl RecordPlugin {
+    /// On when the outputs have an `Rrd` (its path is inside the output folder).
+    pub fn resolve(outputs: &[OutputSpec]) -> Option<Self> {
+        outputs.iter().find_map(|o| match o {
+            OutputSpec::Rrd { file, interval, max_speed, max_tension } => {
+                Some(RecordPlugin { path: PathBuf::from(file), interval: *interval, max_speed: *max_speed, max_tension: *max_tension })
+            }
+            _ => None,
+        })
+    }
+}
 
 impl Plugin for RecordPlugin {
     fn name(&self) -> &'static str {
         "record"
     }
-    fn wanted(&self, scene: &Scene) -> Option<String> {
-        rrd_output(scene).map(|(file, interval, ..)| format!("{file} every {interval} s"))
+    fn writes_outputs(&self) -> bool {
+        true
     }
-    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        let Some((file, interval, max_speed, max_tension)) = rrd_output(scene) else {
-            return Ok(());
-        };
+    fn reason(&self) -> String {
+        let file = self.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+        format!("{file} every {} s", self.interval)
+    }
+    fn build(&self, ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        let (interval, max_speed, max_tension) = (self.interval, self.max_speed, self.max_tension);
         // In memory until the file is opened: `flexdem check` builds it too.
         let rec = rerun::RecordingStreamBuilder::new("flexdem").buffered().map_err(|e| format!("cannot start the recording: {e}"))?;
         rec.set_log_time_enabled(false);
@@ -207,18 +219,17 @@ impl Plugin for RecordPlugin {
         };
         layout::send_layout(&rec, &columns).map_err(|e| format!("cannot write the viewer layout: {e}"))?;
         // Planes are drawn as squares as large as the scene.
-        let all = scene.spawns.iter().flat_map(|b| &b.particles).map(|p| p.position.0);
-        let (lo, hi) = all.fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), x| (lo.min(x), hi.max(x)));
+        let (lo, hi) = (ctx.index.particles.lo, ctx.index.particles.hi);
         let half_size = if lo.x.is_finite() { (hi - lo).max_element().max(1.0) } else { 1.0 };
-        let dt = world.resource::<SolverParams>().dt;
+        let dt = ctx.dt;
         let interval_steps = ((interval / dt).round() as u64).max(1);
         // The wall plugin, built before this one, has spawned the walls.
         log_walls(&rec, world, half_size, false).map_err(|e| format!("cannot record the walls: {e}"))?;
-        let path = scene.out_dir.join(&file);
+        let path = ctx.out_dir.join(&self.path);
         world.insert_resource(Recorder { rec, path, opened: false, interval_steps, last_frame: None, half_size, max_speed, max_tension });
         // Until the recording is closed (finish_outputs takes it).
         let open = resource_exists::<Recorder>;
-        schedule.add_systems((record_frame, record_series).chain().run_if(open).in_set(StepSet::Record));
+        schedule.add_systems((record_frame, record_series).chain().run_if(open).in_set(Stage::Record));
         Ok(())
     }
 

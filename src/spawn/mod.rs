@@ -2,16 +2,37 @@
 //! Spawn stage, so timed insertion and the initial spawn are one mechanism.
 //! Plugin: [`SpawnPlugin`]; layouts in [`generators`].
 
+pub mod budget;
+pub mod config;
 pub mod generators;
 pub mod overlap;
+pub mod resolve;
 
-use crate::components::{MaterialIndex, Motion, Particle, ParticleId, Position, Radius};
-use crate::plugin::Plugin;
-use crate::scenario::bonds::AutoBond;
-use crate::scenario::{Scene, SpawnBatch};
-use crate::schedule::StepSet;
-use crate::solver::Clock;
+use crate::world::components::{MaterialIndex, Motion, Particle, ParticleId, Position, Radius};
+use crate::plugin::{BuildCtx, Plugin};
+use crate::bond::auto_bond::AutoBond;
+use crate::bond::Bond;
+use crate::world::components::ParticleBundle;
+use glam::DVec3;
+use crate::schedule::SpawnSystems;
+use crate::world::time::Clock;
 use bevy_ecs::prelude::*;
+
+/// Particles that appear together at one simulated time, with the bonds among them.
+#[derive(Clone, Debug)]
+pub struct SpawnBatch {
+    /// Simulated time of appearance, s.
+    pub start_time: f64,
+    /// The particles; their ids (= table rows) follow the order of start times.
+    pub particles: Vec<ParticleBundle>,
+    /// Bonds between particles of this batch.
+    pub bonds: Vec<Bond>,
+    /// Constant external force on each particle of the batch, N.
+    pub load: DVec3,
+    /// The generator it comes from (index in the scenario), and where that is written
+    /// (`file:line:col`, for errors found when the batch spawns).
+    pub generator: (usize, String),
+}
 
 /// Batches not spawned yet, in order of start time.
 #[derive(Resource, Debug, Default)]
@@ -28,7 +49,7 @@ pub struct SpawnCheck {
     pub refused: Option<String>,
 }
 
-/// Names of particle groups, indexed by [`crate::components::GroupIndex`].
+/// Names of particle groups, indexed by [`crate::world::components::GroupIndex`].
 #[derive(Resource, Debug, Default, Clone)]
 pub struct GroupNames(pub Vec<String>);
 
@@ -47,13 +68,8 @@ pub fn spawn_due(world: &mut World) {
             world.resource_mut::<SpawnCheck>().refused = Some(message);
             return;
         }
+        // The bond plugin spawns the batch's bonds in the next sub-set.
         world.spawn_batch(batch.particles);
-        if !batch.bonds.is_empty() {
-            world.spawn_batch(batch.bonds);
-            if let Some(mut topology) = world.get_resource_mut::<crate::bond::BondTopology>() {
-                topology.stale = true;
-            }
-        }
     }
 }
 
@@ -86,21 +102,46 @@ fn refusal(world: &mut World, batch: &SpawnBatch) -> Option<String> {
 }
 
 /// Puts the generators' particles into the world.
-pub struct SpawnPlugin;
+pub struct SpawnPlugin {
+    batches: Vec<SpawnBatch>,
+    groups: Vec<String>,
+    tolerance: f64,
+    rules: Vec<AutoBond>,
+}
+
+impl SpawnPlugin {
+    /// On when some generator makes particles. `tolerance` is the overlap allowed to later
+    /// batches (fraction of the smaller radius), `rules` the auto-bonding rules whose pairs
+    /// may overlap.
+    pub fn resolve(batches: &[SpawnBatch], groups: &[String], tolerance: f64, rules: &[AutoBond]) -> Option<Self> {
+        (!batches.is_empty()).then(|| SpawnPlugin {
+            batches: batches.to_vec(),
+            groups: groups.to_vec(),
+            tolerance,
+            rules: rules.to_vec(),
+        })
+    }
+}
 
 impl Plugin for SpawnPlugin {
     fn name(&self) -> &'static str {
         "spawn"
     }
-    fn wanted(&self, scene: &Scene) -> Option<String> {
-        (!scene.spawns.is_empty()).then(|| format!("{} particles in {} batches", scene.particle_count(), scene.spawns.len()))
+    fn reason(&self) -> String {
+        let count: usize = self.batches.iter().map(|b| b.particles.len()).sum();
+        format!("{count} particles in {} batches", self.batches.len())
     }
-    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        world.insert_resource(PendingSpawns(scene.spawns.clone()));
-        world.insert_resource(SpawnCheck { tolerance: scene.scenario.solver.overlap_tolerance, rules: scene.auto_bonds.clone(), refused: None });
-        world.insert_resource(GroupNames(scene.groups.clone()));
+    fn energy_input(&self) -> bool {
+        self.batches.iter().flat_map(|b| &b.particles).any(|p| p.motion == Motion::Driven)
+    }
+    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.insert_resource(PendingSpawns(self.batches.clone()));
+        world.insert_resource(SpawnCheck { tolerance: self.tolerance, rules: self.rules.clone(), refused: None });
+        world.insert_resource(GroupNames(self.groups.clone()));
         let pending = |p: Res<PendingSpawns>| !p.0.is_empty();
-        schedule.add_systems(spawn_due.run_if(pending).in_set(StepSet::Spawn));
+        schedule.add_systems(spawn_due.run_if(pending).in_set(SpawnSystems::Particles));
+        // Particles due at t = 0 exist from the start (the Spawn stage's own function).
+        spawn_due(world);
         Ok(())
     }
 }

@@ -8,7 +8,7 @@
 //! exempt: nets and cables overlap their neighbours by design. So are pairs that cannot
 //! push each other (two immovable particles; an immovable particle and a wall).
 
-use crate::scenario::bonds::{auto_bond_pairs, AutoBond};
+use crate::bond::auto_bond::{auto_bond_pairs, AutoBond};
 use crate::wall::geometry::{closest_point_on_triangle, rectangle_hit, Feature};
 use crate::wall::WallShape;
 use glam::DVec3;

@@ -8,9 +8,11 @@
 //! candidates only. Every wall has a side: a plane its normal's, a rectangle u × v's, a
 //! mesh its triangles' winding (either turned by `side: Flip`).
 
+pub mod config;
 pub mod geometry;
 pub mod mesh_contact;
 pub mod penetration;
+pub mod resolve;
 mod shape;
 pub mod sided;
 mod stl;
@@ -20,14 +22,14 @@ pub use penetration::WallPenetration;
 pub use stl::parse_stl;
 
 use crate::broad_phase::{carry_over, grid::max_displacement_sq, group_starts, NeighborList, NEW_PAIR};
-use crate::components::*;
-use crate::contact::{hertz_mindlin, ContactPoint};
-use crate::material::InteractionTable;
-use crate::particles::{single_table, split_by_chunks, ForceQuery, CHUNK};
-use crate::plugin::Plugin;
-use crate::scenario::Scene;
-use crate::schedule::StepSet;
-use crate::solver::{Clock, SolverParams};
+use crate::world::components::*;
+use crate::contact::{hertz_mindlin, ContactConfig, ContactPoint};
+use crate::world::material::InteractionTable;
+use crate::world::table::{single_table, split_by_chunks, ForceQuery, CHUNK};
+use crate::plugin::{BuildCtx, Plugin};
+use crate::world::index::ParticleSummary;
+use crate::schedule::{ContactSystems, Stage};
+use crate::world::time::{Clock, StepParams};
 use bevy_ecs::prelude::*;
 use geometry::{closest_point_on_rectangle, rectangle_hit};
 use glam::DVec3;
@@ -182,7 +184,7 @@ pub fn describe_side(shape: &WallShape) -> String {
 }
 
 /// Moves walls with their prescribed velocity (drift stage).
-pub fn move_walls(solver: Res<SolverParams>, mut walls: Query<(&Wall, &mut WallOffset)>) {
+pub fn move_walls(solver: Res<StepParams>, mut walls: Query<(&Wall, &mut WallOffset)>) {
     for (wall, mut offset) in &mut walls {
         offset.0 += wall.velocity * solver.dt;
     }
@@ -194,8 +196,8 @@ pub fn compute_wall_contacts(
     mut contacts: ResMut<WallContacts>,
     list: Option<Res<NeighborList>>,
     table: Res<InteractionTable>,
-    solver: Res<SolverParams>,
-    rolling: Option<Res<crate::contact::RollingFriction>>,
+    solver: Res<StepParams>,
+    config: Res<ContactConfig>,
     clock: Res<Clock>,
     mut monitor: ResMut<WallPenetration>,
     wall_query: Query<(&WallIndex, &Wall, &WallOffset)>,
@@ -229,8 +231,8 @@ pub fn compute_wall_contacts(
         walls: &walls,
         keys,
         dt: solver.dt,
-        clip: solver.clip,
-        rolling: rolling.is_some(),
+        clip: config.normal_force,
+        rolling: config.rolling,
         gravity: solver.gravity,
         warning: monitor.warning,
     };
@@ -390,42 +392,64 @@ impl WallStep<'_> {
     }
 }
 
-/// Particle–wall contacts; on only when the scene has walls.
-pub struct WallContactPlugin;
+/// How deep a particle may go into a wall, as fractions of its radius.
+#[derive(Clone, Copy, Debug)]
+pub struct PenetrationLimits {
+    /// Deeper is counted and reported in the summary.
+    pub warning: f64,
+    /// Deeper stops the run.
+    pub stop: f64,
+}
+
+/// Particle–wall contacts; on only when the scene has walls and particles.
+pub struct WallContactPlugin {
+    walls: Vec<Wall>,
+    config: ContactConfig,
+    limits: PenetrationLimits,
+    skin: f64,
+    r_max: f64,
+}
+
+impl WallContactPlugin {
+    /// On when there are walls and particles to touch them.
+    pub fn resolve(walls: &[Wall], config: ContactConfig, limits: PenetrationLimits, skin: f64, particles: &ParticleSummary) -> Option<Self> {
+        (!walls.is_empty() && particles.count > 0).then(|| WallContactPlugin { walls: walls.to_vec(), config, limits, skin, r_max: particles.r_max })
+    }
+}
 
 impl Plugin for WallContactPlugin {
     fn name(&self) -> &'static str {
         "wall_contact"
     }
-    fn wanted(&self, scene: &Scene) -> Option<String> {
-        (!scene.walls.is_empty() && scene.particle_count() > 0).then(|| {
-            let moving = scene.walls.iter().filter(|w| w.velocity != DVec3::ZERO).count();
-            format!("{} walls ({} moving)", scene.walls.len(), moving)
-        })
+    fn reason(&self) -> String {
+        let moving = self.walls.iter().filter(|w| w.velocity != DVec3::ZERO).count();
+        format!("{} walls ({} moving)", self.walls.len(), moving)
     }
-    fn build(&self, scene: &Scene, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
-        for (i, wall) in scene.walls.iter().enumerate() {
+    fn energy_input(&self) -> bool {
+        self.walls.iter().any(|w| w.velocity != DVec3::ZERO)
+    }
+    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        for (i, wall) in self.walls.iter().enumerate() {
             world.spawn((WallIndex(i as u16), wall.clone(), WallOffset::default()));
         }
-        let solver = &scene.scenario.solver;
+        world.insert_resource(self.config);
         world.insert_resource(WallPenetration {
-            warning: solver.wall_penetration_warning,
-            stop: solver.max_wall_penetration,
+            warning: self.limits.warning,
+            stop: self.limits.stop,
             beyond_warning: 0,
             deepest: None,
             stopped: None,
-            wall_names: scene.walls.iter().map(|w| w.name.clone()).collect(),
-            largest_radius: scene.spawns.iter().flat_map(|b| &b.particles).map(|p| p.radius.0).fold(0.0, f64::max),
+            wall_names: self.walls.iter().map(|w| w.name.clone()).collect(),
+            largest_radius: self.r_max,
         });
         world.insert_resource(WallContacts {
-            skin: scene.skin,
-            wall_material: scene.walls.iter().map(|w| w.material).collect(),
+            skin: self.skin,
+            wall_material: self.walls.iter().map(|w| w.material).collect(),
             ..Default::default()
         });
-        let after_pairs = compute_wall_contacts.in_set(StepSet::Contact).after(crate::contact::gather_pair_forces);
-        schedule.add_systems(after_pairs);
-        if scene.walls.iter().any(|w| w.velocity != DVec3::ZERO) {
-            schedule.add_systems(move_walls.in_set(StepSet::IntegrateFirst));
+        schedule.add_systems(compute_wall_contacts.in_set(ContactSystems::Walls));
+        if self.energy_input() {
+            schedule.add_systems(move_walls.in_set(Stage::IntegrateFirst));
         }
         Ok(())
     }

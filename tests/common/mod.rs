@@ -69,7 +69,7 @@ pub struct Impact {
 /// Runs until the contact ended (or `t_max`), tracking the peak normal force, the largest
 /// overlap with the plane z = 0 (wall test) or between the two spheres, and the duration.
 pub fn impact(mut sim: Simulation, wall: bool, t_max: f64) -> Impact {
-    let dt = sim.world.resource::<flexdem::solver::SolverParams>().dt;
+    let dt = sim.world.resource::<flexdem::world::time::StepParams>().dt;
     let (mut peak, mut overlap, mut steps_in_contact, mut started) = (0.0f64, 0.0f64, 0u64, false);
     while sim.clock().time < t_max {
         sim.step().unwrap();

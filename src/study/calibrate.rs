@@ -7,6 +7,7 @@
 //! given, so tension governs.
 
 use crate::bond::BrokenBonds;
+use crate::world::components::{GroupIndex, ParticleId};
 use crate::{Scene, Simulation};
 use std::f64::consts::PI;
 use std::path::Path;
@@ -120,14 +121,17 @@ pub struct TensionResult {
 
 /// Runs a tension-test scenario until the first bond breaks.
 pub fn run_tension_test(text: &str) -> Result<TensionResult, String> {
-    let scene = Scene::from_str("tension-test", text, Path::new(".")).map_err(|e| e.to_string())?;
-    let mut scene = scene;
-    scene.scenario.outputs.clear();
+    let file = "tension-test";
+    let mut scenario = crate::scenario::parse_str(file, text).map_err(|e| e.to_string())?;
+    scenario.outputs.clear();
+    let source = crate::scenario::Source { file: file.to_owned(), text: text.to_owned() };
+    let scene = Scene::resolve(&scenario, &source, Path::new(".")).map_err(|e| e.to_string())?;
+    let cable = scene.index.group("cable").ok_or("no group named cable")?;
     let mut sim = Simulation::new(&scene)?;
     let cable_ends = {
-        let cable = scene.groups.iter().position(|g| g == "cable").ok_or("no group named cable")? as u16;
-        let ids: Vec<u32> =
-            scene.spawns.iter().flat_map(|b| &b.particles).filter(|p| p.group.0 == cable).map(|p| p.id.0).collect();
+        let mut q = sim.world.query::<(&ParticleId, &GroupIndex)>();
+        let mut ids: Vec<u32> = q.iter(&sim.world).filter(|(_, g)| g.0 == cable).map(|(id, _)| id.0).collect();
+        ids.sort_unstable();
         (*ids.first().ok_or("empty cable")?, *ids.last().ok_or("empty cable")?)
     };
     let p0 = sim.particles();

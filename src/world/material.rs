@@ -1,6 +1,10 @@
 //! Materials and the pairwise interaction table, resolved once into per-pair coefficients.
 
+use super::checked::{positive, positive_opt};
+use super::error::ScenarioError;
+use super::locate::{At, Source};
 use bevy_ecs::prelude::*;
+use serde::Deserialize;
 
 /// Elastic and mass properties of one material (PHYSICS.md §1).
 #[derive(Clone, Debug, PartialEq)]
@@ -79,7 +83,7 @@ pub fn damping_ratio(restitution: f64) -> f64 {
     ln_e / (ln_e * ln_e + std::f64::consts::PI.powi(2)).sqrt()
 }
 
-/// All materials of the scene (particles and walls), indexed by [`crate::components::MaterialIndex`].
+/// All materials of the scene (particles and walls), indexed by [`crate::world::components::MaterialIndex`].
 #[derive(Resource, Clone, Debug, Default)]
 pub struct MaterialTable {
     /// Materials in scenario order.
@@ -91,6 +95,19 @@ pub struct MaterialTable {
 pub struct InteractionTable {
     n: usize,
     pairs: Vec<PairCoefficients>,
+}
+
+impl MaterialTable {
+    /// The index of the material `name`, or a located error saying which are defined;
+    /// `what` names the user ("a generator", "a wall").
+    pub fn index_of(&self, name: &str, what: &str, src: &Source, at: &[At]) -> Result<u16, ScenarioError> {
+        self.materials.iter().position(|m| m.name == name).map(|i| i as u16).ok_or_else(|| {
+            src.error_in(at, format!("{what} uses the material \"{name}\", which is not defined")).with_hint(format!(
+                "defined materials: {}",
+                self.materials.iter().map(|m| format!("\"{}\"", m.name)).collect::<Vec<_>>().join(", ")
+            ))
+        })
+    }
 }
 
 impl InteractionTable {
@@ -137,4 +154,44 @@ mod tests {
         assert!((c.e_star - 4.8e10 / (2.0 * (1.0 - 0.04))).abs() < 1.0);
         assert!((c.g_star - m.shear_modulus / (2.0 * 1.8)).abs() < 1.0);
     }
+}
+
+/// A material. Give exactly one of `youngs_modulus` and `shear_modulus`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    /// Name referred to by generators, walls and interactions.
+    pub name: String,
+    /// Density, kg/m³.
+    #[serde(deserialize_with = "positive")]
+    pub density: f64,
+    /// Young's modulus E, Pa.
+    #[serde(default, deserialize_with = "positive_opt")]
+    pub youngs_modulus: Option<f64>,
+    /// Shear modulus G, Pa.
+    #[serde(default, deserialize_with = "positive_opt")]
+    pub shear_modulus: Option<f64>,
+    /// Poisson ratio ν, −1 < ν < 0.5.
+    pub poisson: f64,
+}
+
+/// Resolves the `materials` section (names unique, exactly one of E and G, −1 < ν < 0.5).
+pub fn resolve_materials(specs: &[MaterialSpec], src: &Source) -> Result<MaterialTable, ScenarioError> {
+    let mut materials = Vec::new();
+    for (i, m) in specs.iter().enumerate() {
+        let at = |field: &'static str| [At::Field("materials"), At::Item(i), At::Field(field)];
+        if specs[..i].iter().any(|o| o.name == m.name) {
+            return Err(src.error_in(&at("name"), format!("the material \"{}\" is defined twice", m.name)));
+        }
+        if m.youngs_modulus.is_some() == m.shear_modulus.is_some() {
+            return Err(src
+                .error_in(&at("name"), format!("the material \"{}\" needs exactly one of youngs_modulus and shear_modulus", m.name))
+                .with_hint("G = E / (2 (1 + ν)) is derived from the other"));
+        }
+        if !(m.poisson > -1.0 && m.poisson < 0.5) {
+            return Err(src.error_in(&at("poisson"), format!("the Poisson ratio of \"{}\" is {}, expected −1 < ν < 0.5", m.name, m.poisson)));
+        }
+        materials.push(Material::new(&m.name, m.density, m.youngs_modulus, m.shear_modulus, m.poisson));
+    }
+    Ok(MaterialTable { materials })
 }

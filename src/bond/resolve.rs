@@ -1,23 +1,12 @@
-//! Resolving bond types and auto-bonding rules, and the stiffness bound on the time step.
+//! Resolving the `bond_types` and `auto_bonds` sections: names to indices, radius rules to
+//! sections, located errors for unknown types and materials.
 
-use super::load::{At, Source};
-use super::{AutoBondSpec, BondRadius, BondTypeSpec, ScenarioError};
-use crate::bond::{Bond, BondParams, BondTypes, Section, Strength};
-use crate::material::MaterialTable;
-use glam::DVec3;
-
-/// A resolved auto-bonding rule.
-#[derive(Clone, Debug, PartialEq)]
-pub struct AutoBond {
-    /// The two material indices.
-    pub materials: (u16, u16),
-    /// Pairs closer than twice this form a bond, m.
-    pub contact_radius: f64,
-    /// Bond type index.
-    pub kind: u16,
-    /// Formation time, s.
-    pub at: f64,
-}
+use super::auto_bond::AutoBond;
+use super::config::{AutoBondSpec, BondRadius, BondTypeSpec};
+use super::{Bond, BondParams, BondTypes, Section, Strength};
+use crate::world::error::ScenarioError;
+use crate::world::locate::{At, Source};
+use crate::world::material::MaterialTable;
 
 /// Bond types by name, with their radius rule.
 #[derive(Clone, Debug, Default)]
@@ -97,48 +86,4 @@ pub fn resolve_auto_bonds(
             })
         })
         .collect()
-}
-
-/// Pairs `(a, b)` (indices into the slices) that `rule` bonds: one particle of each of the
-/// rule's materials, centres closer than twice the contact radius.
-pub fn auto_bond_pairs(rule: &AutoBond, positions: &[DVec3], materials: &[u16]) -> Vec<(u32, u32)> {
-    let (ma, mb) = rule.materials;
-    let members: Vec<u32> = (0..positions.len() as u32).filter(|&k| materials[k as usize] == ma || materials[k as usize] == mb).collect();
-    let x: Vec<DVec3> = members.iter().map(|&k| positions[k as usize]).collect();
-    let r = vec![rule.contact_radius; x.len()];
-    crate::broad_phase::grid::find_pairs(&x, &r, 0.0, rule.contact_radius)
-        .into_iter()
-        .map(|[a, b]| (members[a as usize], members[b as usize]))
-        .filter(|&(a, b)| {
-            let (ka, kb) = (materials[a as usize], materials[b as usize]);
-            (ka == ma && kb == mb) || (ka == mb && kb == ma)
-        })
-        .map(|(a, b)| (a.min(b), a.max(b)))
-        .collect()
-}
-
-/// Stiffness bound on the time step (PHYSICS.md §2): for each particle the bonds acting on
-/// it give ω² = 2 Σk / m for the normal (S_n A) and tangential (3.5 S_t A, the rotation of a
-/// sphere doubling as its lever) modes and 2 Σk / I for bending (S_n I) and twist (S_t J);
-/// the factor 2 bounds the highest mode of a chain. Returns min 2/ω and the particle.
-pub fn bond_time_step(bonds: &[(u32, u32, Section, BondParams)], mass: &[f64], inertia: &[f64]) -> Option<(f64, u32)> {
-    let n = mass.len();
-    let mut sums = vec![[0.0f64; 4]; n];
-    for (i, j, s, p) in bonds {
-        for e in [*i, *j] {
-            let k = &mut sums[e as usize];
-            k[0] += p.s_n * s.area;
-            k[1] += 3.5 * p.s_t * s.area;
-            k[2] += p.s_n * s.i;
-            k[3] += p.s_t * s.j;
-        }
-    }
-    (0..n)
-        .filter(|&p| sums[p][0] > 0.0)
-        .map(|p| {
-            let k = sums[p];
-            let w2 = (2.0 * k[0] / mass[p]).max(2.0 * k[1] / mass[p]).max(2.0 * k[2] / inertia[p]).max(2.0 * k[3] / inertia[p]);
-            (2.0 / w2.sqrt(), p as u32)
-        })
-        .min_by(|a, b| a.0.total_cmp(&b.0))
 }

@@ -1,10 +1,10 @@
 //! Dense access to the particle table: the one place that turns ECS queries into slices.
 //!
-//! Every particle shares one archetype (see [`crate::components`]), so a contiguous query
+//! Every particle shares one archetype (see [`crate::world::components`]), so a contiguous query
 //! yields exactly one table. Table rows are the particle indices used by the neighbour
 //! list, the contact history and every hot loop.
 
-use crate::components::*;
+use crate::world::components::*;
 use bevy_ecs::prelude::*;
 
 /// What a force system reads of each particle, and the force and torque it adds to.

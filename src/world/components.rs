@@ -2,7 +2,7 @@
 //!
 //! All particles are spawned with the same [`ParticleBundle`], so they share one archetype
 //! and therefore one table: every component below is one dense column, and the hot loops
-//! ([`crate::particles::ParticleSlices`]) borrow them as plain slices indexed by table row.
+//! ([`crate::world::table::ParticleSlices`]) borrow them as plain slices indexed by table row.
 //! Per-particle flags are component *values* ([`Motion`]), never marker components, because
 //! a marker on some particles would split the table.
 
@@ -51,7 +51,7 @@ pub struct Mass(pub f64);
 #[derive(Component, Clone, Copy, Debug, PartialEq)]
 pub struct MomentOfInertia(pub f64);
 
-/// Index into [`crate::material::MaterialTable`].
+/// Index into [`crate::world::material::MaterialTable`].
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
 pub struct MaterialIndex(pub u16);
 

@@ -1,27 +1,27 @@
-//! Global solver resources: the time step, gravity and the clock.
+//! Instability: what the stability watchdog saw, where and when, and the likely cause.
 
-use crate::contact::NormalForceClip;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 
-/// Settings fixed for the whole run.
-#[derive(Resource, Clone, Copy, Debug)]
-pub struct SolverParams {
-    /// Time step, s.
+/// A limit on the time step from one part of the physics, and what sets it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepBound {
+    /// The largest stable step, s.
     pub dt: f64,
-    /// Gravity, m/s².
-    pub gravity: DVec3,
-    /// Normal force clipping.
-    pub clip: NormalForceClip,
+    /// What sets it ("Rayleigh", "bond stiffness", "brake ring stiffness").
+    pub what: &'static str,
+    /// The particle that sets it, where one does.
+    pub particle: Option<u32>,
 }
 
-/// Simulated time.
-#[derive(Resource, Clone, Copy, Debug, Default)]
-pub struct Clock {
-    /// Completed steps.
-    pub step: u64,
-    /// Simulated time, s.
-    pub time: f64,
+impl StepBound {
+    /// No bound at all (∞).
+    pub const NONE: StepBound = StepBound { dt: f64::INFINITY, what: "none", particle: None };
+
+    /// The smaller of two bounds (the first on a tie).
+    pub fn min(self, other: StepBound) -> StepBound {
+        if other.dt < self.dt { other } else { self }
+    }
 }
 
 /// Set when a particle's state shows the run is unstable; the run stops at once.

@@ -1,0 +1,150 @@
+//! The bond plugins: [`BondPlugin`] (forces, the generators' bonds as their batches
+//! appear, auto-bonding rules, the stiffness bound on the step) and [`BreakagePlugin`].
+
+use super::auto_bond::{auto_bond_pairs, AutoBond};
+use super::resolve::ResolvedBondTypes;
+use super::stability::bond_time_step;
+use super::{apply_bond_forces, break_bonds, formation, update_bonds, Bond, BondTopology, BrokenBonds, FailingBonds};
+use crate::plugin::{BuildCtx, Plugin};
+use crate::schedule::{PostForceSystems, SpawnSystems, Stage};
+use crate::world::components::{Particle, ParticleBundle};
+use crate::world::stability::StepBound;
+use crate::world::time::Clock;
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+
+/// Bonds of the generators' batches not spawned yet: (start time, bonds), in time order.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct PendingBonds(pub Vec<(f64, Vec<Bond>)>);
+
+/// Spawns the bonds of every batch that has appeared (its particles are in the table).
+pub fn spawn_due_bonds(world: &mut World) {
+    let time = world.resource::<Clock>().time;
+    let present = world.query_filtered::<(), With<Particle>>().iter(world).count() as u32;
+    let due: Vec<Vec<Bond>> = {
+        let mut pending = world.resource_mut::<PendingBonds>();
+        // A batch the spawn check refused never appears: its bonds stay pending.
+        let ready = |b: &(f64, Vec<Bond>)| b.0 <= time + 1e-12 && b.1.iter().all(|bond| bond.i.max(bond.j) < present);
+        let split = pending.0.iter().take_while(|b| ready(b)).count();
+        pending.0.drain(..split).map(|b| b.1).collect()
+    };
+    for bonds in due {
+        world.spawn_batch(bonds);
+        world.resource_mut::<BondTopology>().stale = true;
+    }
+}
+
+/// Parallel-bond forces; on when the scene has bonds.
+pub struct BondPlugin {
+    types: ResolvedBondTypes,
+    auto_bonds: Vec<AutoBond>,
+    pending: Vec<(f64, Vec<Bond>)>,
+    explicit: usize,
+    bound: StepBound,
+}
+
+impl BondPlugin {
+    /// On when the generators make bonds or some auto-bonding rule exists. `batches` are the
+    /// generators' bonds by start time (ids already numbered), `particles` all particles in
+    /// id order (for the stiffness bound).
+    pub fn resolve(
+        types: &ResolvedBondTypes,
+        auto_bonds: &[AutoBond],
+        batches: Vec<(f64, Vec<Bond>)>,
+        particles: &[&ParticleBundle],
+    ) -> Option<Self> {
+        let explicit = batches.iter().map(|b| b.1.len()).sum();
+        if explicit == 0 && auto_bonds.is_empty() {
+            return None;
+        }
+        let bound = bond_limit(batches.iter().flat_map(|b| &b.1), particles, auto_bonds, types);
+        let pending = batches.into_iter().filter(|b| !b.1.is_empty()).collect();
+        Some(BondPlugin { types: types.clone(), auto_bonds: auto_bonds.to_vec(), pending, explicit, bound })
+    }
+
+    /// Some bond type has a finite strength.
+    pub fn breakable(&self) -> bool {
+        self.types.types.params.iter().any(|p| p.sigma_c.is_finite() || p.tau_c.is_finite())
+    }
+}
+
+impl Plugin for BondPlugin {
+    fn name(&self) -> &'static str {
+        "bond"
+    }
+    fn reason(&self) -> String {
+        format!("{} generated bonds, {} auto-bonding rules", self.explicit, self.auto_bonds.len())
+    }
+    fn step_bound(&self) -> Option<StepBound> {
+        self.bound.dt.is_finite().then_some(self.bound)
+    }
+    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.insert_resource(self.types.types.clone());
+        world.init_resource::<BondTopology>();
+        world.insert_resource(PendingBonds(self.pending.clone()));
+        let pending = |p: Res<PendingBonds>| !p.0.is_empty();
+        schedule.add_systems(spawn_due_bonds.run_if(pending).in_set(SpawnSystems::Bonds));
+        // Those of the batches present from the start (the spawn plugin, built first, has
+        // placed their particles).
+        spawn_due_bonds(world);
+        if !self.auto_bonds.is_empty() {
+            world.insert_resource(formation::PendingAutoBonds { rules: self.auto_bonds.clone(), types: self.types.clone() });
+            let pending = |p: Res<formation::PendingAutoBonds>| !p.rules.is_empty();
+            schedule.add_systems(formation::form_auto_bonds.run_if(pending).in_set(SpawnSystems::AutoBonds));
+        }
+        schedule.add_systems(update_bonds.in_set(Stage::Bond));
+        schedule.add_systems(apply_bond_forces.in_set(PostForceSystems::Bonds));
+        Ok(())
+    }
+}
+
+/// The bond stiffness bound over generated bonds and auto-bonds (at their initial positions).
+fn bond_limit<'a>(
+    bonds: impl Iterator<Item = &'a Bond>,
+    particles: &[&ParticleBundle],
+    auto_bonds: &[AutoBond],
+    types: &ResolvedBondTypes,
+) -> StepBound {
+    let (x, mat): (Vec<DVec3>, Vec<u16>) = particles.iter().map(|p| (p.position.0, p.material.0)).unzip();
+    let radius: Vec<f64> = particles.iter().map(|p| p.radius.0).collect();
+    let mut all: Vec<_> = bonds.map(|b| (b.i, b.j, b.section, types.types.params[b.kind as usize])).collect();
+    // Rules that fire later are estimated from the initial positions as well.
+    for rule in auto_bonds {
+        for (a, b) in auto_bond_pairs(rule, &x, &mat) {
+            let section = types.section(rule.kind, radius[a as usize], radius[b as usize]);
+            all.push((a, b, section, types.types.params[rule.kind as usize]));
+        }
+    }
+    let mass: Vec<f64> = particles.iter().map(|p| p.mass.0).collect();
+    let inertia: Vec<f64> = particles.iter().map(|p| p.inertia.0).collect();
+    match bond_time_step(&all, &mass, &inertia) {
+        Some((dt, particle)) => StepBound { dt, what: "bond stiffness", particle: Some(particle) },
+        None => StepBound { what: "bond stiffness", ..StepBound::NONE },
+    }
+}
+
+/// Bond failure; on when some bond type has a finite strength.
+pub struct BreakagePlugin;
+
+impl BreakagePlugin {
+    /// On with the bonds, when some type can break.
+    pub fn resolve(bonds: Option<&BondPlugin>) -> Option<Self> {
+        bonds.filter(|b| b.breakable()).map(|_| BreakagePlugin)
+    }
+}
+
+impl Plugin for BreakagePlugin {
+    fn name(&self) -> &'static str {
+        "breakage"
+    }
+    fn reason(&self) -> String {
+        "σ_max ≥ σ_c or τ_max ≥ τ_c removes a bond".to_owned()
+    }
+    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.init_resource::<BrokenBonds>();
+        world.init_resource::<FailingBonds>();
+        let any_failing = |f: Res<FailingBonds>| !f.0.is_empty();
+        schedule.add_systems(break_bonds.run_if(any_failing).in_set(Stage::Breakage));
+        Ok(())
+    }
+}

@@ -1,0 +1,136 @@
+//! The `outputs` section: the CSV series, the plots and the recording a run writes.
+
+use crate::world::checked::{finite, finite_opt, positive, positive_opt};
+use glam::DVec3;
+use serde::Deserialize;
+
+/// Outputs of a run.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum OutputSpec {
+    /// CSV of global series: time, kinetic energies, contact counts and, with bonds, the
+    /// bond count, broken bonds and the largest bond tension.
+    Csv {
+        /// File name inside the run folder.
+        file: String,
+        /// Sampling interval of simulated time, s.
+        #[serde(deserialize_with = "positive")]
+        interval: f64,
+        /// Also write the distance between the centroids of two named groups, m (e.g. the
+        /// two clamps of a tension test).
+        #[serde(default)]
+        span: Option<(String, String)>,
+        /// Diagnostics, each adding its columns (and a system) to the series.
+        #[serde(default)]
+        series: Vec<SeriesSpec>,
+    },
+    /// One PNG plot per series column (needs a `Csv` output), written at the end of the run.
+    Plots {
+        /// Folder inside the run folder.
+        dir: String,
+    },
+    /// A Rerun recording (`.rrd`): particles, bonds, walls and the series, one frame per
+    /// interval of simulated time. Open it with `rerun FILE.rrd` (README).
+    Rrd {
+        /// File name inside the run folder.
+        file: String,
+        /// Frame interval of simulated time, s.
+        #[serde(deserialize_with = "positive")]
+        interval: f64,
+        /// Speed shown red, m/s (default: each frame's largest speed).
+        #[serde(default, deserialize_with = "positive_opt")]
+        max_speed: Option<f64>,
+        /// Bond tension shown red, N (default: each frame's largest tension).
+        #[serde(default, deserialize_with = "positive_opt")]
+        max_tension: Option<f64>,
+    },
+}
+
+/// A diagnostic of the `Csv` output's `series` list. Groups are generator names; a
+/// structure (`impact`, `on`) is a list of group or wall names.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum SeriesSpec {
+    /// Kinetic energy of a group (translational, rotational) and W_k = E / E_tol, E_tol at
+    /// the first contact with `impact` (at the first sample if `impact` is empty).
+    Kinetic {
+        /// Group name.
+        group: String,
+        /// Structure whose first contact starts the impact.
+        #[serde(default)]
+        impact: Vec<String>,
+    },
+    /// Mass of a group at rest inside a box and F_m, its fraction of the group's mass.
+    DeadZone {
+        /// Group name.
+        group: String,
+        /// Box corner, m.
+        #[serde(deserialize_with = "finite")]
+        min: DVec3,
+        /// Box corner, m.
+        #[serde(deserialize_with = "finite")]
+        max: DVec3,
+        /// Speed below which a particle is at rest, m/s (default 0.1).
+        #[serde(default = "rest_speed", deserialize_with = "positive")]
+        rest_speed: f64,
+    },
+    /// How far a group has run along `direction` (its foremost particle), its largest and
+    /// its mean speed.
+    Front {
+        /// Group name.
+        group: String,
+        /// Direction of travel.
+        #[serde(deserialize_with = "finite")]
+        direction: DVec3,
+    },
+    /// The flow arriving at a structure, in a box just upstream of it: mean speed and layer
+    /// depth (the surface height above `min.z`, averaged over the box's plan).
+    Approach {
+        /// Group name.
+        group: String,
+        /// Box corner, m.
+        #[serde(deserialize_with = "finite")]
+        min: DVec3,
+        /// Box corner, m.
+        #[serde(deserialize_with = "finite")]
+        max: DVec3,
+    },
+    /// Largest bond tension of a cable, the force at each of its anchors and the
+    /// displacement of its mid-point (along `direction`, or its length).
+    Cable {
+        /// Group name.
+        group: String,
+        /// Direction of the reported deflection.
+        #[serde(default, deserialize_with = "finite_opt")]
+        direction: Option<DVec3>,
+    },
+    /// The energy ledger of the whole scene: kinetic, potential, elastic (contacts, bonds),
+    /// losses (dashpots, friction, rolling friction, global damping, broken bonds), input
+    /// work, and the closure error (absolute and relative to the energy in play).
+    Energy,
+    /// Largest bond tension inside a mesh and where it is.
+    Mesh {
+        /// Group name.
+        group: String,
+    },
+    /// Contact force of a group on a structure: magnitude, component along `normal`, number
+    /// of contacts and (with `area_cell`) the loaded area.
+    Force {
+        /// Column prefix.
+        name: String,
+        /// Group exerting the force.
+        group: String,
+        /// Groups and walls receiving it.
+        on: Vec<String>,
+        /// Normal of the structure, pointing along the flow into it.
+        #[serde(deserialize_with = "finite")]
+        normal: DVec3,
+        /// Cell size for the loaded area, m.
+        #[serde(default, deserialize_with = "positive_opt")]
+        area_cell: Option<f64>,
+    },
+}
+
+fn rest_speed() -> f64 {
+    crate::diagnostics::dead_zone::DEFAULT_REST_SPEED
+}

@@ -1,0 +1,164 @@
+//! Energy dissipators on cables: the brake ring ([`brake_ring`], the kernel), an
+//! elasto-plastic slip element between a cable's end sphere and its anchor. Plugin:
+//! [`DissipatorPlugin`], on when the scenario has a `dissipators` section.
+//!
+//! This folder is the worked example of a plugin: its scenario section ([`config`]), its
+//! resolution (names to particles, with located errors), its bound on the time step, its
+//! place in the step ([`PostForceSystems::Dissipators`]), its energy terms (elastic, slip)
+//! and its series, all here; the rest of the engine names none of it.
+
+pub mod brake_ring;
+pub mod config;
+
+use brake_ring::{brake_ring, time_step_bound, BrakeRingForce, BrakeRingParams, BrakeRingState};
+use config::{CableEnd, DissipatorSpec};
+use crate::plugin::{BuildCtx, Plugin};
+use crate::schedule::PostForceSystems;
+use crate::world::components::{Force, Motion, Particle, ParticleBundle, Position};
+use crate::world::energy::{Account, EnergyTerm, EnergyTerms};
+use crate::world::error::ScenarioError;
+use crate::world::index::Index;
+use crate::world::locate::{At, Source};
+use crate::world::series::{Column, Diagnostic};
+use crate::world::stability::StepBound;
+use crate::world::table::single_table;
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+
+/// One brake ring of the scene.
+#[derive(Clone, Debug)]
+pub struct Ring {
+    /// Its name (series prefix).
+    pub name: String,
+    /// The cable sphere it holds (its id = table row).
+    pub particle: u32,
+    /// The fixed anchor point, m.
+    pub anchor: DVec3,
+    /// Its law.
+    pub params: BrakeRingParams,
+    /// Its state (slip, dissipated energy, lock).
+    pub state: BrakeRingState,
+    /// What it did in the last step.
+    pub last: BrakeRingForce,
+}
+
+/// The rings, updated every step.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct BrakeRings(pub Vec<Ring>);
+
+/// Energy term names of this plugin.
+const ELASTIC: &str = "brake_elastic";
+const SLIP: &str = "brake_slip";
+
+/// Each ring pulls its sphere toward its anchor (PostForce stage, after damping: a ring
+/// is an element of the structure, not a drive).
+pub fn apply_brake_rings(mut rings: ResMut<BrakeRings>, terms: Option<ResMut<EnergyTerms>>, mut q: Query<(&Position, &mut Force), With<Particle>>) {
+    let Some((x, mut force)) = single_table(q.contiguous_iter_mut().expect("dense particle table")) else { return };
+    let force = force.bypass_change_detection();
+    for ring in rings.0.iter_mut() {
+        // A cable spawned later has no sphere yet.
+        let Some(x_p) = x.get(ring.particle as usize) else { continue };
+        ring.last = brake_ring(&ring.params, &mut ring.state, x_p.0, ring.anchor);
+        force[ring.particle as usize].0 += ring.last.force_on_i;
+    }
+    if let Some(mut terms) = terms {
+        terms.set(ELASTIC, rings.0.iter().map(|r| r.last.elastic_energy).sum());
+        terms.set(SLIP, rings.0.iter().map(|r| r.state.dissipated).sum());
+    }
+}
+
+/// Brake rings on cables.
+pub struct DissipatorPlugin {
+    rings: Vec<Ring>,
+    bound: StepBound,
+}
+
+impl DissipatorPlugin {
+    /// Resolves the `dissipators` section: the cable's end sphere by name, with located
+    /// errors. `particles` are all particles in id order. `None` without dissipators.
+    pub fn resolve(specs: &[DissipatorSpec], index: &Index, particles: &[&ParticleBundle], src: &Source) -> Result<Option<Self>, ScenarioError> {
+        if specs.is_empty() {
+            return Ok(None);
+        }
+        let mut rings = Vec::new();
+        let mut bound = StepBound { what: "brake ring stiffness", ..StepBound::NONE };
+        for (k, spec) in specs.iter().enumerate() {
+            let at = |field: &'static str| [At::Field("dissipators"), At::Item(k), At::Field(field)];
+            let group = index.group(&spec.cable).filter(|&g| g > 0).ok_or_else(|| {
+                src.error_in(&at("cable"), format!("the brake ring \"{}\" holds the cable \"{}\", which no generator makes", spec.name, spec.cable))
+                    .with_hint(format!("named generators: {}", index.groups[1..].iter().map(|g| format!("\"{g}\"")).collect::<Vec<_>>().join(", ")))
+            })?;
+            let mut members = particles.iter().filter(|p| p.group.0 == group);
+            let end = match spec.end {
+                CableEnd::First => members.next(),
+                CableEnd::Last => members.last(),
+            };
+            let end = end.ok_or_else(|| src.error_in(&at("cable"), format!("the cable \"{}\" has no spheres", spec.cable)))?;
+            if end.motion != Motion::Free {
+                return Err(src.error_in(&at("end"), format!("the end sphere of \"{}\" does not move: a brake ring on it would do nothing", spec.cable)));
+            }
+            let rest_length = end.position.0.distance(spec.anchor);
+            let params = BrakeRingParams {
+                k_e: spec.stiffness,
+                f_y: spec.activation_force,
+                k_h: spec.hardening,
+                stroke: spec.stroke,
+                f_break: spec.break_force,
+            };
+            let dt = time_step_bound(params.k_e, end.mass.0, f64::INFINITY);
+            bound = bound.min(StepBound { dt, what: "brake ring stiffness", particle: Some(end.id.0) });
+            rings.push(Ring {
+                name: spec.name.clone(),
+                particle: end.id.0,
+                anchor: spec.anchor,
+                params,
+                state: BrakeRingState::new(rest_length),
+                last: BrakeRingForce::default(),
+            });
+        }
+        Ok(Some(DissipatorPlugin { rings, bound }))
+    }
+}
+
+impl Plugin for DissipatorPlugin {
+    fn name(&self) -> &'static str {
+        "dissipator"
+    }
+    fn reason(&self) -> String {
+        format!("{} brake rings", self.rings.len())
+    }
+    fn step_bound(&self) -> Option<StepBound> {
+        Some(self.bound)
+    }
+    fn energy_terms(&self) -> Vec<EnergyTerm> {
+        vec![EnergyTerm::new(ELASTIC, Account::Held), EnergyTerm::new(SLIP, Account::Lost)]
+    }
+    fn series(&self) -> Vec<Box<dyn Diagnostic>> {
+        vec![Box::new(RingSeries { names: self.rings.iter().map(|r| r.name.clone()).collect() })]
+    }
+    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.insert_resource(BrakeRings(self.rings.clone()));
+        schedule.add_systems(apply_brake_rings.in_set(PostForceSystems::Dissipators));
+        Ok(())
+    }
+}
+
+/// Force, slip and dissipated energy of every ring.
+struct RingSeries {
+    names: Vec<String>,
+}
+
+impl Diagnostic for RingSeries {
+    fn columns(&self) -> Vec<Column> {
+        self.names
+            .iter()
+            .flat_map(|n| [Column::new(format!("{n}_force"), "N"), Column::new(format!("{n}_slip"), "m"), Column::new(format!("{n}_dissipated"), "J")])
+            .collect()
+    }
+    fn sample(&mut self, world: &mut World) -> Vec<f64> {
+        world.resource::<BrakeRings>().0.iter().flat_map(|r| [r.last.tension, r.state.slip, r.state.dissipated]).collect()
+    }
+    fn name(&self) -> String {
+        "brake_rings".to_owned()
+    }
+}

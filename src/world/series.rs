@@ -1,0 +1,39 @@
+//! Series: a column (name and unit) and the [`Diagnostic`] trait that measures columns from
+//! the world. The diagnostics plugin writes them; any plugin may add its own (a dissipator's
+//! force and slip) through [`crate::plugin::Plugin::series`].
+
+use bevy_ecs::prelude::*;
+
+/// One column: a name and its unit ("" for a ratio or a count).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Column {
+    /// Name, e.g. `Cab5_max_tension`.
+    pub name: String,
+    /// SI unit, e.g. `N`.
+    pub unit: &'static str,
+}
+
+impl Column {
+    /// A column of a quantity in `unit`.
+    pub fn new(name: impl Into<String>, unit: &'static str) -> Self {
+        Self { name: name.into(), unit }
+    }
+
+    /// CSV header cell and Rerun entity name: `name_unit` (`name` alone without a unit),
+    /// the unit spelled in ASCII without a slash (`m2`, `m_per_s`).
+    pub fn header(&self) -> String {
+        if self.unit.is_empty() { self.name.clone() } else { format!("{}_{}", self.name, self.unit.replace('²', "2").replace('/', "_per_")) }
+    }
+}
+
+/// A diagnostic: the columns it adds and how it measures them.
+pub trait Diagnostic: Send + Sync + 'static {
+    /// Its columns, in order.
+    fn columns(&self) -> Vec<Column>;
+    /// One value per column, measured now.
+    fn sample(&mut self, world: &mut World) -> Vec<f64>;
+    /// Name of its system (`flexdem check` lists it): by default its first column's.
+    fn name(&self) -> String {
+        self.columns().first().map_or_else(|| "series".to_owned(), |c| c.name.clone())
+    }
+}
