@@ -4,6 +4,10 @@
 //! the slip plateau it must follow the law F = f_y + k_h u_p; the energy the ring reports
 //! as dissipated must be ∫F du_p of its own force–slip record; after the stroke the ring
 //! locks; and the energy ledger, with the ring's two registered terms, still closes.
+//!
+//! The bonds do not damp: the start of the pull rings the cable at ±2 % of its tension
+//! (m v ω of a sphere on its bond). Light global damping, c = 20 1/s, whose own force
+//! c m v ≈ 0.04 N is 4e-5 of the plateau, lets that ringing die within 0.2 s.
 
 mod common;
 use flexdem::diagnostics::SeriesTable;
@@ -16,7 +20,7 @@ fn rig() -> String {
     format!(
         "Scenario(
           name: \"brake_ring_rig\",
-          solver: (dt: RayleighFraction(0.2), duration: 4.5, gravity: (0, 0, 0)),
+          solver: (dt: RayleighFraction(0.2), duration: 4.5, gravity: (0, 0, 0), damping: 20),
           materials: [
             (name: \"cable\", density: 5500, shear_modulus: 1e9, poisson: 0.15),
             (name: \"puller\", density: 5500, shear_modulus: 1e9, poisson: 0.15),
