@@ -16,7 +16,7 @@ pub fn throughput(scenario: &str) {
 /// [`throughput`] of a scene already loaded, `steps` steps unless `FLEXDEM_BENCH_STEPS` says.
 pub fn throughput_of(mut scene: Scene, steps: u64) {
     scene.drop_outputs();
-    let name = scene.scenario.name.clone();
+    let name = scene.name.clone();
     let steps: u64 = std::env::var("FLEXDEM_BENCH_STEPS").ok().and_then(|s| s.parse().ok()).unwrap_or(steps);
     let n = scene.particle_count() as f64;
     let mut rates = Vec::new();
