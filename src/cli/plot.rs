@@ -1,0 +1,37 @@
+//! `flexdem plot`: one column of several runs' series in one PNG.
+
+use std::process::ExitCode;
+
+pub fn plot(column: &str, out: &std::path::Path, scale: f64, label: Option<&str>, title: &str, runs: &[String]) -> ExitCode {
+    let mut curves = Vec::new();
+    for run in runs {
+        let (source, legend) = run.split_once('=').unwrap_or((run, ""));
+        let (file, column) = source.split_once('@').unwrap_or((source, column));
+        let csv = match flexdem::diagnostics::SeriesCsv::read(std::path::Path::new(file)) {
+            Ok(csv) => csv,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        let points: Vec<(f64, f64)> = match csv.column(column) {
+            Ok(c) => csv.series(c).into_iter().filter(|p| p.1.is_finite()).map(|(t, v)| (t, v / scale)).collect(),
+            Err(e) => {
+                eprintln!("error: {file}: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        curves.push((legend.to_owned(), points));
+    }
+    let curves: Vec<flexdem::plot::Curve> = curves.iter().map(|(l, p)| flexdem::plot::Curve { label: l, points: p.clone() }).collect();
+    match flexdem::plot::line_plot(out, title, "time (s)", label.unwrap_or(column), &curves) {
+        Ok(()) => {
+            println!("wrote {}", out.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
