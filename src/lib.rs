@@ -11,7 +11,7 @@ pub mod broad_phase;
 pub mod contact;
 pub mod diagnostics;
 pub mod dissipator;
-pub mod drive;
+pub mod external;
 pub mod integrate;
 pub mod interrupt;
 pub mod output;

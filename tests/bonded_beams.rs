@@ -7,7 +7,7 @@
 
 mod common;
 use common::*;
-use flexdem::drive::{Damping, ExternalLoads};
+use flexdem::external::{Damping, ExternalLoads};
 use flexdem::Simulation;
 use std::f64::consts::PI;
 

@@ -79,9 +79,9 @@ RULES = [
     },
     {
         "id": 5, "enforced": False, "kind": "layer",
-        "physics": ["spawn", "broad_phase", "contact", "wall", "bond", "integrate", "external", "dissipator", "drive"],
+        "physics": ["spawn", "broad_phase", "contact", "wall", "bond", "integrate", "external", "dissipator"],
         "outputs": ["diagnostics", "record"],
-        "statement": "physics never imports outputs: spawn, broad_phase, contact, wall, bond, integrate, external, dissipator, drive do not import crate::diagnostics or crate::record",
+        "statement": "physics never imports outputs: spawn, broad_phase, contact, wall, bond, integrate, external, dissipator do not import crate::diagnostics or crate::record",
         "hint": "move the shared function or resource down to the physics side (or src/world/) and let the output import it",
     },
     {

@@ -15,7 +15,7 @@ use crate::broad_phase::NeighborList;
 use crate::world::components::*;
 use crate::contact::hertz_mindlin::{hertz_normal_energy, tangential_energy};
 use crate::contact::{contact_dissipation, pair_point, ContactPoint, PairBody, PairContacts, ContactConfig};
-use crate::drive::{Damping, ExternalLoads};
+use crate::external::{Damping, ExternalLoads};
 use crate::world::energy::{EnergyTerm, EnergyTerms};
 use crate::world::material::InteractionTable;
 use crate::world::time::StepParams;

@@ -14,7 +14,7 @@ use crate::contact::{ContactConfig, ParticleContactPlugin};
 use crate::diagnostics::resolve::check_output_names;
 use crate::diagnostics::DiagnosticsPlugin;
 use crate::dissipator::DissipatorPlugin;
-use crate::drive::{DampingPlugin, LoadPlugin};
+use crate::external::{DampingPlugin, LoadPlugin};
 use crate::integrate::IntegratePlugin;
 use crate::plugin::Plugin;
 use crate::spawn::resolve::resolve_generators;

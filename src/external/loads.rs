@@ -1,0 +1,52 @@
+//! Constant loads on particles (the generators' `load` field). Plugin: [`LoadPlugin`].
+
+use crate::plugin::{BuildCtx, Plugin};
+use crate::schedule::PostForceSystems;
+use crate::world::components::*;
+use crate::world::table::single_table;
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+
+/// Constant external forces: particle rows and their force, N.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct ExternalLoads(pub Vec<(u32, DVec3)>);
+
+/// Adds the constant loads to their particles.
+pub fn apply_loads(loads: Res<ExternalLoads>, mut q: Query<&mut Force, With<Particle>>) {
+    let Some(mut force) = single_table(q.contiguous_iter_mut().expect("dense particle table")) else { return };
+    let force = force.bypass_change_detection();
+    for &(row, f) in &loads.0 {
+        if let Some(slot) = force.get_mut(row as usize) {
+            slot.0 += f;
+        }
+    }
+}
+
+/// Constant loads from the generators' `load` field.
+pub struct LoadPlugin {
+    loads: Vec<(u32, DVec3)>,
+}
+
+impl LoadPlugin {
+    /// On when some particle carries a load: (particle id, force in N).
+    pub fn resolve(loads: Vec<(u32, DVec3)>) -> Option<Self> {
+        (!loads.is_empty()).then_some(LoadPlugin { loads })
+    }
+}
+
+impl Plugin for LoadPlugin {
+    fn name(&self) -> &'static str {
+        "load"
+    }
+    fn reason(&self) -> String {
+        format!("constant loads on {} particles", self.loads.len())
+    }
+    fn energy_input(&self) -> bool {
+        true
+    }
+    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+        world.insert_resource(ExternalLoads(self.loads.clone()));
+        schedule.add_systems(apply_loads.in_set(PostForceSystems::Loads));
+        Ok(())
+    }
+}
