@@ -94,3 +94,15 @@ fn cable_pulled_through_a_ring_follows_the_law_dissipates_its_integral_and_close
     assert_eq!(slip_energy, last[dissipated]);
     assert!(worst_closure < 0.01, "the ledger does not close: {worst_closure:.3e}");
 }
+
+#[test]
+fn a_ring_on_an_unknown_cable_is_a_located_error() {
+    let text = rig().replace("cable: \"cable\", end: First", "cable: \"Cab9\", end: First");
+    let err = flexdem::Scene::from_str("rig.ron", &text, std::path::Path::new(".")).unwrap_err();
+    let line = text.lines().position(|l| l.contains("Cab9")).unwrap() + 1;
+    let col = text.lines().nth(line - 1).unwrap().find("\"Cab9\"").unwrap() + 1;
+    println!("{err}");
+    assert!(err.message.contains("\"Cab9\", which no generator makes"), "{err}");
+    assert_eq!((err.line, err.col), (line, col), "{err}");
+    assert!(err.hint.as_deref().is_some_and(|h| h.contains("\"cable\"")), "the hint names the generators: {err}");
+}
