@@ -91,7 +91,7 @@ fn names_that_would_break_the_csv_or_leave_the_run_folder() {
     refuses("newline_force", &variant("interval: 0.001)", "interval: 0.001, series: [Force(name: \"a\\nb\", group: \"debris\", on: [\"floor\"], normal: (0, 0, -1))])"), "6", "cannot be used: it contains '\\n'");
     refuses("dotdot_run", &variant("name: \"refusal\"", "name: \"../elsewhere\""), "1:8", "the run name \"../elsewhere\" cannot be used: it contains '/'");
     refuses("dotdot_csv", &variant("file: \"series.csv\"", "file: \"../series.csv\""), "6:25", "must be a relative path inside the run folder");
-    refuses("absolute_csv", &variant("file: \"series.csv\"", "file: \"/tmp/series.csv\""), "6:25", "must be a relative path inside the run folder");
+    refuses("absolute_csv", &variant("file: \"series.csv\"", "file: \"/abs/series.csv\""), "6:25", "must be a relative path inside the run folder");
 }
 
 #[test]
