@@ -4,7 +4,6 @@
 //! pipeline, `src/scenario/resolve.rs`; `flexdem check` prints every enabled plugin with
 //! its reason and its bound on the time step.
 
-use crate::world::energy::EnergyTerm;
 use crate::world::index::Index;
 use crate::world::series::Diagnostic;
 use crate::world::stability::StepBound;
@@ -46,13 +45,6 @@ pub trait Plugin: Send + Sync {
     /// It puts energy into the scene (work of loads, driven particles or moving walls).
     fn energy_input(&self) -> bool {
         false
-    }
-    /// The energy terms it keeps for the ledger (updated in [`EnergyTerms`] while the ledger
-    /// is written: `ctx.ledger`).
-    ///
-    /// [`EnergyTerms`]: crate::world::energy::EnergyTerms
-    fn energy_terms(&self) -> Vec<EnergyTerm> {
-        Vec::new()
     }
     /// Series it adds by itself to a `Csv` output (and so to the plots and the recording).
     fn series(&self) -> Vec<Box<dyn Diagnostic>> {

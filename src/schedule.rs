@@ -15,11 +15,13 @@
 //! 7. [`Stage::PostForce`]: the surviving bonds' forces are added to their particles, then
 //!    constant loads and global damping (and, later, dissipators).
 //! 8. [`Stage::IntegrateFinal`]: second half-kick, stability watchdog, clock advance.
-//! 9. [`Stage::Diagnostics`]: series sampled at their interval.
+//! 9. [`Stage::Diagnostics`]: the energy terms that accrue over a step (losses, input work;
+//!    while the ledger is written), the energy watch, then the series sampled at their interval.
 //! 10. [`Stage::Record`]: a Rerun frame every recording interval (when asked for).
 //!
 //! Inside a stage, plugins that add to the same sum take their place through the sub-sets
-//! declared below ([`SpawnSystems`], [`ContactSystems`], [`PostForceSystems`]): the order
+//! declared below ([`SpawnSystems`], [`ContactSystems`], [`PostForceSystems`],
+//! [`DiagnosticsSystems`]): the order
 //! forces are added in is said here once, and no plugin names another's system.
 //!
 //! The schedule runs single-threaded with ambiguity detection as an error: systems are
@@ -97,6 +99,19 @@ pub enum PostForceSystems {
     Dissipators,
 }
 
+/// Places within [`Stage::Diagnostics`], in order.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum DiagnosticsSystems {
+    /// The state by id with mid-step velocities ([`crate::world::energy::Bodies`]) is published.
+    MidStep,
+    /// Energy terms that accrue over the step add this step's share (each to its own resource).
+    Terms,
+    /// The energy watch reads the terms.
+    Watch,
+    /// The series are sampled and their row committed.
+    Series,
+}
+
 /// Present while the schedule runs as the sampling pass: nothing moves, only the
 /// Diagnostics and Record stages run (the series' and the recording's t = 0).
 #[derive(Resource, Debug, Default)]
@@ -149,6 +164,11 @@ pub fn new_step_schedule() -> Schedule {
         (PostForceSystems::Bonds, PostForceSystems::Loads, PostForceSystems::Damping, PostForceSystems::Dissipators)
             .chain()
             .in_set(Stage::PostForce),
+    );
+    schedule.configure_sets(
+        (DiagnosticsSystems::MidStep, DiagnosticsSystems::Terms, DiagnosticsSystems::Watch, DiagnosticsSystems::Series)
+            .chain()
+            .in_set(Stage::Diagnostics),
     );
     schedule
 }

@@ -132,6 +132,7 @@ impl Simulation {
         world.insert_resource(scene.index.materials.clone());
         world.insert_resource(scene.index.interactions.clone());
         world.init_resource::<WriteFailure>();
+        world.init_resource::<crate::world::energy::EnergyTerms>();
         let mut schedule = new_step_schedule();
         let ctx = BuildCtx {
             index: &scene.index,

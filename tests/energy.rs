@@ -6,7 +6,7 @@
 
 mod common;
 use common::*;
-use flexdem::diagnostics::energy::kinetic_energy;
+use flexdem::world::energy::kinetic_energy;
 use flexdem::sim::ParticleState;
 use glam::DVec3;
 

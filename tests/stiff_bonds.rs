@@ -12,7 +12,7 @@ mod common;
 use common::*;
 use flexdem::bond::{elastic_energy, Bond, BondState, BondTypes};
 use flexdem::world::components::{Motion, ParticleId, Velocity};
-use flexdem::diagnostics::energy::kinetic_energy;
+use flexdem::world::energy::kinetic_energy;
 
 fn stiff_chain(dt: &str) -> String {
     format!(

@@ -78,14 +78,14 @@ RULES = [
         "hint": "declare (or reuse) a sub-set in src/schedule.rs and use .in_set(...) on both sides instead of naming another module's system",
     },
     {
-        "id": 5, "enforced": False, "kind": "layer",
+        "id": 5, "enforced": True, "kind": "layer",
         "physics": ["spawn", "broad_phase", "contact", "wall", "bond", "integrate", "external", "dissipator"],
         "outputs": ["diagnostics", "record"],
         "statement": "physics never imports outputs: spawn, broad_phase, contact, wall, bond, integrate, external, dissipator do not import crate::diagnostics or crate::record",
         "hint": "move the shared function or resource down to the physics side (or src/world/) and let the output import it",
     },
     {
-        "id": 6, "enforced": False, "kind": "only", "file": "src/diagnostics/ledger.rs", "allowed": ["world"],
+        "id": 6, "enforced": True, "kind": "only", "file": "src/diagnostics/ledger.rs", "allowed": ["world"],
         "statement": "the ledger (src/diagnostics/ledger.rs) imports only crate::world (and its own folder via super::)",
         "hint": "move the types and energy functions the ledger reads into src/world/ (or pass them in), so it sits on the floor only",
     },

@@ -4,7 +4,8 @@
 use super::auto_bond::{auto_bond_pairs, AutoBond};
 use super::resolve::ResolvedBondTypes;
 use super::stability::bond_time_step;
-use super::{apply_bond_forces, break_bonds, formation, update_bonds, Bond, BondTopology, BrokenBonds, FailingBonds};
+use super::{apply_bond_forces, break_bonds, elastic_energy, formation, update_bonds, Bond, BondState, BondTopology, BondTypes, BrokenBonds, FailingBonds};
+use crate::world::energy::{Account, EnergyTerms};
 use crate::plugin::{BuildCtx, Plugin};
 use crate::schedule::{PostForceSystems, SpawnSystems, Stage};
 use crate::world::components::{Particle, ParticleBundle};
@@ -94,8 +95,16 @@ impl Plugin for BondPlugin {
         }
         schedule.add_systems(update_bonds.in_set(Stage::Bond));
         schedule.add_systems(apply_bond_forces.in_set(PostForceSystems::Bonds));
+        world.resource_mut::<EnergyTerms>().register("bond_elastic", Account::Held, bond_elastic_energy);
         Ok(())
     }
+}
+
+/// Elastic energy in the bonds, J.
+fn bond_elastic_energy(world: &mut World) -> f64 {
+    let types = world.resource::<BondTypes>().clone();
+    let mut q = world.query::<(&Bond, &BondState)>();
+    q.iter(world).map(|(b, s)| elastic_energy(&types.params[b.kind as usize], &b.section, &s.loads)).sum()
 }
 
 /// The bond stiffness bound over generated bonds and auto-bonds (at their initial positions).
@@ -145,6 +154,8 @@ impl Plugin for BreakagePlugin {
         world.init_resource::<FailingBonds>();
         let any_failing = |f: Res<FailingBonds>| !f.0.is_empty();
         schedule.add_systems(break_bonds.run_if(any_failing).in_set(Stage::Breakage));
+        // A bond breaks with the elastic energy it held: lost.
+        world.resource_mut::<EnergyTerms>().register("broken_bonds", Account::Lost, |w| w.resource::<BrokenBonds>().0.iter().map(|b| b.energy).sum());
         Ok(())
     }
 }

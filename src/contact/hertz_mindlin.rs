@@ -121,6 +121,19 @@ pub fn contact_dissipation(c: &PairCoefficients, p: &ContactPoint, v_rel_now: DV
     }
 }
 
+/// Elastic energy stored in a contact: its Hertz normal spring and its tangential spring, J.
+#[inline]
+pub fn contact_elastic_energy(c: &PairCoefficients, r_star: f64, delta_n: f64, shear: DVec3) -> f64 {
+    hertz_normal_energy(c.e_star, r_star, delta_n) + tangential_energy(c.g_star, r_star, delta_n, shear)
+}
+
+/// Power dissipated by the rolling-friction torque τ = −μ_r F_n R ω̂ on one sphere of radius
+/// `r` (direction from the mid-step spin `w_half`, working at the end-of-step spin `w_now`), W.
+#[inline]
+pub fn rolling_dissipation(mu_r: f64, normal: f64, r: f64, w_half: DVec3, w_now: DVec3) -> f64 {
+    if w_half == DVec3::ZERO { 0.0 } else { mu_r * normal.max(0.0) * r * w_half.normalize().dot(w_now) }
+}
+
 /// Elastic energy stored in a contact's tangential spring, ½ S_t |δ_t|², J.
 #[inline]
 pub fn tangential_energy(g_star: f64, r_star: f64, delta_n: f64, shear: DVec3) -> f64 {

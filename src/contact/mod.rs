@@ -7,6 +7,7 @@
 //! shares, for each particle in list order. No two tasks write the same memory.
 
 pub mod config;
+pub mod energy;
 pub mod hertz_mindlin;
 pub mod rayleigh;
 pub mod resolve;
@@ -19,7 +20,9 @@ use crate::world::material::InteractionTable;
 use crate::world::table::{single_table, split_by_chunks, ForceQuery, CHUNK};
 use crate::plugin::{BuildCtx, Plugin};
 use crate::world::index::ParticleSummary;
-use crate::schedule::ContactSystems;
+use crate::schedule::{stepping, ContactSystems, DiagnosticsSystems};
+use crate::world::energy::{Account, EnergyTerms};
+use energy::{accrue_pair_losses, pair_elastic_energy, ContactLosses, PairLosses};
 use crate::world::time::StepParams;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -226,10 +229,17 @@ impl Plugin for ParticleContactPlugin {
         let rolling = if self.config.rolling { ", with rolling friction" } else { "" };
         format!("Hertz-Mindlin no-slip between particles{rolling}")
     }
-    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+    fn build(&self, ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
         world.insert_resource(self.config);
         world.init_resource::<PairContacts>();
         schedule.add_systems((compute_pair_contacts, gather_pair_forces).chain().in_set(ContactSystems::Pairs));
+        let mut terms = world.resource_mut::<EnergyTerms>();
+        terms.register("contact_elastic", Account::Held, pair_elastic_energy);
+        if ctx.ledger {
+            ContactLosses::register::<PairLosses>(&mut terms, self.config.rolling);
+            world.init_resource::<PairLosses>();
+            schedule.add_systems(accrue_pair_losses.run_if(stepping).in_set(DiagnosticsSystems::Terms));
+        }
         Ok(())
     }
 }

@@ -1,7 +1,8 @@
 //! Kinetic energy of a particle group and the study's W_k = E_t / E_tol, with E_tol the
 //! group's kinetic energy at the start of impact (paper §4.3).
 
-use super::{energy::kinetic_energy, for_each_target_contact, Column, Diagnostic, Targets};
+use crate::world::energy::kinetic_energy;
+use super::{for_each_target_contact, Column, Diagnostic, Targets};
 use crate::world::components::*;
 use crate::world::time::Clock;
 use bevy_ecs::prelude::*;

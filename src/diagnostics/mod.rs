@@ -7,7 +7,6 @@
 //! order of the scenario's list, then the row is committed.
 
 pub mod config;
-pub mod energy;
 pub mod kinetic;
 pub mod approach;
 pub mod dead_zone;
@@ -27,11 +26,11 @@ use crate::world::components::*;
 use crate::contact::PairContacts;
 use crate::output::WriteFailure;
 use crate::plugin::{BuildCtx, Plugin};
-use crate::world::energy::{EnergyTerm, EnergyTerms};
+use crate::world::energy::{kinetic_energy, EnergyTerms};
 use crate::world::index::Index;
 use std::path::PathBuf;
 use config::{OutputSpec, SeriesSpec};
-use crate::schedule::{stepping, SamplingOnly, Stage};
+use crate::schedule::{DiagnosticsSystems, SamplingOnly};
 use crate::world::time::Clock;
 use crate::wall::WallContacts;
 use bevy_ecs::prelude::*;
@@ -56,7 +55,7 @@ pub struct GlobalSample {
 pub fn global_sample(world: &mut World) -> GlobalSample {
     let time = world.resource::<Clock>().time;
     let mut q = world.query_filtered::<(&Velocity, &AngularVelocity, &Mass, &MomentOfInertia, &Motion), With<Particle>>();
-    let (kinetic_translational, kinetic_rotational) = energy::kinetic_energy(
+    let (kinetic_translational, kinetic_rotational) = kinetic_energy(
         q.iter(world).filter(|p| *p.4 != Motion::Fixed).map(|(v, w, m, i, _)| (v.0, w.0, m.0, i.0)),
     );
     let contacts = world.get_resource::<PairContacts>().map_or(0, |c| c.touching());
@@ -208,7 +207,7 @@ pub fn group_index(index: &Index, name: &str) -> Result<u16, String> {
     })
 }
 
-fn build_diagnostic(spec: &SeriesSpec, index: &Index, terms: &[EnergyTerm]) -> Result<Box<dyn Diagnostic>, String> {
+fn build_diagnostic(spec: &SeriesSpec, index: &Index, terms: &EnergyTerms) -> Result<Box<dyn Diagnostic>, String> {
     Ok(match spec {
         SeriesSpec::Kinetic { group, impact } => {
             Box::new(kinetic::GroupKinetic::new(group, group_index(index, group)?, Targets::new(index, impact)?))
@@ -304,8 +303,8 @@ impl Plugin for DiagnosticsPlugin {
             None => None,
         };
         let mut diagnostics: Vec<Box<dyn Diagnostic>> = vec![Box::new(Global { bonds: self.bonds, span })];
-        // Energy terms and series the other plugins bring (a dissipator's, say).
-        let terms: Vec<EnergyTerm> = ctx.plugins.iter().flat_map(|p| p.energy_terms()).collect();
+        // The energy terms every plugin registered (built before this one), and their series.
+        let terms = world.resource::<EnergyTerms>().clone();
         for spec in &self.series {
             diagnostics.push(build_diagnostic(spec, index, &terms)?);
         }
@@ -325,21 +324,13 @@ impl Plugin for DiagnosticsPlugin {
                 world.resource_mut::<SeriesTable>().current[first..first + values.len()].copy_from_slice(&values);
             })
             .with_name(name);
-            schedule.configure_sets(SeriesSlot(slot).in_set(Stage::Diagnostics));
+            schedule.configure_sets(SeriesSlot(slot).in_set(DiagnosticsSystems::Series));
             if slot > 0 {
                 schedule.configure_sets(SeriesSlot(slot).after(SeriesSlot(slot - 1)));
             }
             schedule.add_systems(system.run_if(sample_due).in_set(SeriesSlot(slot)));
         }
-        schedule.configure_sets(SeriesSlot(count).in_set(Stage::Diagnostics).after(SeriesSlot(count - 1)));
-        if self.ledger() {
-            world.init_resource::<ledger::LedgerTotals>();
-            world.insert_resource(EnergyTerms(terms));
-            // Losses and input accrue over a step; entering particles are counted in the
-            // sampling pass too (at t = 0 it sets which particles are the reference).
-            let ledger = (ledger::accumulate_energy_ledger.run_if(stepping), ledger::count_entered_energy).chain();
-            schedule.add_systems(ledger.in_set(Stage::Diagnostics).before(SeriesSlot(0)));
-        }
+        schedule.configure_sets(SeriesSlot(count).in_set(DiagnosticsSystems::Series).after(SeriesSlot(count - 1)));
         schedule.add_systems(commit_row.run_if(sample_due).in_set(SeriesSlot(count)));
         world.insert_resource(table);
         Ok(())

@@ -15,7 +15,7 @@ use config::{CableEnd, DissipatorSpec};
 use crate::plugin::{BuildCtx, Plugin};
 use crate::schedule::PostForceSystems;
 use crate::world::components::{Force, Motion, Particle, ParticleBundle, Position};
-use crate::world::energy::{Account, EnergyTerm, EnergyTerms};
+use crate::world::energy::{Account, EnergyTerms};
 use crate::world::error::ScenarioError;
 use crate::world::index::Index;
 use crate::world::locate::{At, Source};
@@ -46,13 +46,9 @@ pub struct Ring {
 #[derive(Resource, Clone, Debug, Default)]
 pub struct BrakeRings(pub Vec<Ring>);
 
-/// Energy term names of this plugin.
-const ELASTIC: &str = "brake_elastic";
-const SLIP: &str = "brake_slip";
-
 /// Each ring pulls its sphere toward its anchor (PostForce stage, after damping: a ring
 /// is an element of the structure, not a drive).
-pub fn apply_brake_rings(mut rings: ResMut<BrakeRings>, terms: Option<ResMut<EnergyTerms>>, mut q: Query<(&Position, &mut Force), With<Particle>>) {
+pub fn apply_brake_rings(mut rings: ResMut<BrakeRings>, mut q: Query<(&Position, &mut Force), With<Particle>>) {
     let Some((x, mut force)) = single_table(q.contiguous_iter_mut().expect("dense particle table")) else { return };
     let force = force.bypass_change_detection();
     for ring in rings.0.iter_mut() {
@@ -60,10 +56,6 @@ pub fn apply_brake_rings(mut rings: ResMut<BrakeRings>, terms: Option<ResMut<Ene
         let Some(x_p) = x.get(ring.particle as usize) else { continue };
         ring.last = brake_ring(&ring.params, &mut ring.state, x_p.0, ring.anchor);
         force[ring.particle as usize].0 += ring.last.force_on_i;
-    }
-    if let Some(mut terms) = terms {
-        terms.set(ELASTIC, rings.0.iter().map(|r| r.last.elastic_energy).sum());
-        terms.set(SLIP, rings.0.iter().map(|r| r.state.dissipated).sum());
     }
 }
 
@@ -130,15 +122,16 @@ impl Plugin for DissipatorPlugin {
     fn step_bound(&self) -> Option<StepBound> {
         Some(self.bound)
     }
-    fn energy_terms(&self) -> Vec<EnergyTerm> {
-        vec![EnergyTerm::new(ELASTIC, Account::Held), EnergyTerm::new(SLIP, Account::Lost)]
-    }
     fn series(&self) -> Vec<Box<dyn Diagnostic>> {
         vec![Box::new(RingSeries { names: self.rings.iter().map(|r| r.name.clone()).collect() })]
     }
     fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
         world.insert_resource(BrakeRings(self.rings.clone()));
         schedule.add_systems(apply_brake_rings.in_set(PostForceSystems::Dissipators));
+        // Its energy terms: what the rings hold, what their slip has dissipated.
+        let mut terms = world.resource_mut::<EnergyTerms>();
+        terms.register("brake_elastic", Account::Held, |w| w.resource::<BrakeRings>().0.iter().map(|r| r.last.elastic_energy).sum());
+        terms.register("brake_slip", Account::Lost, |w| w.resource::<BrakeRings>().0.iter().map(|r| r.state.dissipated).sum());
         Ok(())
     }
 }

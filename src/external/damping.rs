@@ -1,7 +1,9 @@
 //! Global viscous damping F −= c m v, for quasi-static settling. Plugin: [`DampingPlugin`].
 
 use crate::plugin::{BuildCtx, Plugin};
-use crate::schedule::PostForceSystems;
+use crate::schedule::{stepping, DiagnosticsSystems, PostForceSystems};
+use crate::world::energy::{Account, Bodies, EnergyTerms};
+use crate::world::time::StepParams;
 use crate::world::components::*;
 use crate::world::table::{single_table, CHUNK};
 use bevy_ecs::prelude::*;
@@ -24,6 +26,16 @@ pub fn apply_damping(c: Res<Damping>, mut q: Query<(&Velocity, &Mass, &Motion, &
     });
 }
 
+/// Energy global damping has taken out since the start, J.
+#[derive(Resource, Clone, Copy, Debug, Default)]
+pub struct DampingLoss(pub f64);
+
+/// Adds this step's loss: damping acted with the mid-step velocity and works at the end-of-step one.
+fn accrue_damping_loss(c: Res<Damping>, b: Res<Bodies>, solver: Res<StepParams>, mut loss: ResMut<DampingLoss>) {
+    let power: f64 = (0..b.v.len()).filter(|&p| b.motion[p] == Motion::Free).map(|p| c.0 * b.m[p] * b.v_half[p].dot(b.v[p])).sum();
+    loss.0 += power * solver.dt;
+}
+
 /// Global viscous damping F −= c m v, for quasi-static settling.
 pub struct DampingPlugin {
     c: f64,
@@ -43,9 +55,14 @@ impl Plugin for DampingPlugin {
     fn reason(&self) -> String {
         format!("global viscous damping c = {} 1/s", self.c)
     }
-    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+    fn build(&self, ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
         world.insert_resource(Damping(self.c));
         schedule.add_systems(apply_damping.in_set(PostForceSystems::Damping));
+        if ctx.ledger {
+            world.resource_mut::<EnergyTerms>().register("global_damping", Account::Lost, |w| w.resource::<DampingLoss>().0);
+            world.init_resource::<DampingLoss>();
+            schedule.add_systems(accrue_damping_loss.run_if(stepping).in_set(DiagnosticsSystems::Terms));
+        }
         Ok(())
     }
 }

@@ -1,7 +1,9 @@
 //! Constant loads on particles (the generators' `load` field). Plugin: [`LoadPlugin`].
 
 use crate::plugin::{BuildCtx, Plugin};
-use crate::schedule::PostForceSystems;
+use crate::schedule::{stepping, DiagnosticsSystems, PostForceSystems};
+use crate::world::energy::{Account, Bodies, EnergyTerms};
+use crate::world::time::StepParams;
 use crate::world::components::*;
 use crate::world::table::single_table;
 use bevy_ecs::prelude::*;
@@ -20,6 +22,17 @@ pub fn apply_loads(loads: Res<ExternalLoads>, mut q: Query<&mut Force, With<Part
             slot.0 += f;
         }
     }
+}
+
+/// Work the constant loads have done since the start, J.
+#[derive(Resource, Clone, Copy, Debug, Default)]
+pub struct LoadWork(pub f64);
+
+/// Adds this step's work of the loads, F · v at the end of the step.
+fn accrue_load_work(loads: Res<ExternalLoads>, b: Res<Bodies>, solver: Res<StepParams>, mut work: ResMut<LoadWork>) {
+    // Loads of batches not spawned yet have no particle yet.
+    let power: f64 = loads.0.iter().filter_map(|&(row, f)| b.v.get(row as usize).map(|v| f.dot(*v))).sum();
+    work.0 += power * solver.dt;
 }
 
 /// Constant loads from the generators' `load` field.
@@ -44,9 +57,14 @@ impl Plugin for LoadPlugin {
     fn energy_input(&self) -> bool {
         true
     }
-    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+    fn build(&self, ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
         world.insert_resource(ExternalLoads(self.loads.clone()));
         schedule.add_systems(apply_loads.in_set(PostForceSystems::Loads));
+        if ctx.ledger {
+            world.resource_mut::<EnergyTerms>().register("input", Account::Input, |w| w.resource::<LoadWork>().0);
+            world.init_resource::<LoadWork>();
+            schedule.add_systems(accrue_load_work.run_if(stepping).in_set(DiagnosticsSystems::Terms));
+        }
         Ok(())
     }
 }

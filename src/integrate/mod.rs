@@ -10,7 +10,8 @@ pub mod energy_watch;
 use crate::world::components::*;
 use crate::world::table::{single_table, CHUNK};
 use crate::plugin::{BuildCtx, Plugin};
-use crate::schedule::Stage;
+use crate::schedule::{stepping, DiagnosticsSystems, Stage};
+use crate::world::energy::{Account, Bodies, EnergyTerms};
 use crate::world::stability::{Blowup, BlowupReason, BlowupReport, StabilityContext};
 use crate::world::time::{Clock, StepParams};
 use energy_watch::{watch_energy, EnergyWatch};
@@ -168,6 +169,31 @@ pub fn advance_clock(solver: Res<StepParams>, mut clock: ResMut<Clock>) {
     clock.time = clock.step as f64 * solver.dt;
 }
 
+/// Kinetic energy of the free particles (translation and rotation), J.
+fn kinetic_energy(world: &mut World) -> f64 {
+    let mut q = world.query_filtered::<(&Velocity, &AngularVelocity, &Mass, &MomentOfInertia, &Motion), With<Particle>>();
+    let free = q.iter(world).filter(|p| *p.4 == Motion::Free);
+    free.fold(0.0, |e, (v, w, m, i, _)| e + 0.5 * m.0 * v.0.length_squared() + 0.5 * i.0 * w.0.length_squared())
+}
+
+/// Gravitational potential energy −m g·x of the free particles, J.
+fn potential_energy(world: &mut World) -> f64 {
+    let g = world.resource::<StepParams>().gravity;
+    let mut q = world.query_filtered::<(&Position, &Mass, &Motion), With<Particle>>();
+    q.iter(world).filter(|p| *p.2 == Motion::Free).fold(0.0, |e, (x, m, _)| e - m.0 * g.dot(x.0))
+}
+
+/// Work of the drives of driven particles since the start, J.
+#[derive(Resource, Clone, Copy, Debug, Default)]
+pub struct DriveWork(pub f64);
+
+/// A driven particle's drive cancels the force and torque on it: it does −F · v − T · ω.
+fn accrue_drive_work(bodies: Res<Bodies>, solver: Res<StepParams>, mut work: ResMut<DriveWork>) {
+    let b = &*bodies;
+    let power: f64 = (0..b.x.len()).filter(|&p| b.motion[p] == Motion::Driven).map(|p| -(b.force[p].dot(b.v[p]) + b.torque[p].dot(b.w[p]))).sum();
+    work.0 += power * solver.dt;
+}
+
 /// Time integration; always on.
 pub struct IntegratePlugin {
     damping: f64,
@@ -192,16 +218,27 @@ impl Plugin for IntegratePlugin {
         world.insert_resource(StepDistanceLimit(ctx.index.particles.r_min));
         world.insert_resource(StabilityContext { limit: ctx.binding.dt, which: ctx.binding.what, damping: self.damping });
         schedule.add_systems(kick_and_drift.in_set(Stage::IntegrateFirst));
+        let mut terms = world.resource_mut::<EnergyTerms>();
+        terms.register("kinetic", Account::Held, kinetic_energy);
+        terms.register_datum_dependent("potential", Account::Held, potential_energy);
+        schedule.add_systems((final_kick, advance_clock).chain().in_set(Stage::IntegrateFinal));
+        if ctx.ledger {
+            terms.register("input", Account::Input, |world| world.resource::<DriveWork>().0);
+            world.init_resource::<DriveWork>();
+            let publish = |world: &mut World| {
+                let bodies = Bodies::gather(world);
+                world.insert_resource(bodies);
+            };
+            schedule.add_systems(publish.run_if(stepping).in_set(DiagnosticsSystems::MidStep));
+            schedule.add_systems(accrue_drive_work.run_if(stepping).in_set(DiagnosticsSystems::Terms));
+        }
         // The energy watch needs the input work: without the energy ledger, only scenes
         // without loads, driven particles or moving walls can be watched.
         if ctx.ledger || !ctx.energy_input {
             // At least 100 samples over a short run, one every 250 steps over a long one.
             let every = (ctx.steps / 100).clamp(1, ENERGY_WATCH_EVERY);
             world.insert_resource(EnergyWatch::new(every, ENERGY_WATCH_TOLERANCE));
-            let due = |clock: Res<Clock>, watch: Res<EnergyWatch>| clock.step % watch.every == 0;
-            schedule.add_systems((final_kick, watch_energy.run_if(due), advance_clock).chain().in_set(Stage::IntegrateFinal));
-        } else {
-            schedule.add_systems((final_kick, advance_clock).chain().in_set(Stage::IntegrateFinal));
+            schedule.add_systems(watch_energy.run_if(stepping).run_if(EnergyWatch::due).in_set(DiagnosticsSystems::Watch));
         }
         Ok(())
     }

@@ -8,13 +8,15 @@ pub mod generators;
 pub mod overlap;
 pub mod resolve;
 
-use crate::world::components::{MaterialIndex, Motion, Particle, ParticleId, Position, Radius};
+use crate::world::components::{AngularVelocity, Mass, MaterialIndex, MomentOfInertia, Motion, Particle, ParticleId, Position, Radius, Velocity};
 use crate::plugin::{BuildCtx, Plugin};
 use crate::bond::auto_bond::AutoBond;
 use crate::bond::Bond;
 use crate::world::components::ParticleBundle;
 use glam::DVec3;
-use crate::schedule::SpawnSystems;
+use crate::schedule::{DiagnosticsSystems, SpawnSystems};
+use crate::world::energy::{mechanical_energy, Account, EnergyTerms};
+use crate::world::time::StepParams;
 use crate::world::time::Clock;
 use bevy_ecs::prelude::*;
 
@@ -101,6 +103,31 @@ fn refusal(world: &mut World, batch: &SpawnBatch) -> Option<String> {
     ))
 }
 
+/// Kinetic and potential energy the particles spawned after the start brought in, J.
+#[derive(Resource, Clone, Copy, Debug, Default)]
+pub struct EnteredEnergy {
+    /// Their energy as they entered, J.
+    pub energy: f64,
+    /// Particles accounted for (ids below this): those of the start are the reference.
+    counted: u32,
+}
+
+/// Adds the energy of the particles spawned this step to [`EnteredEnergy`], measured at the
+/// end of their first step (in free flight velocity Verlet keeps kinetic plus potential
+/// energy exactly). Walks the particles only on a step that spawned some.
+type EnteringQuery<'w, 's> = Query<'w, 's, (&'static ParticleId, &'static Position, &'static Velocity, &'static AngularVelocity, &'static Mass, &'static MomentOfInertia, &'static Motion), With<Particle>>;
+
+fn count_entered_energy(mut entered: ResMut<EnteredEnergy>, solver: Res<StepParams>, q: EnteringQuery) {
+    let count = q.iter().len() as u32;
+    if count == entered.counted {
+        return;
+    }
+    let seen = entered.counted;
+    let new = q.iter().filter(|p| p.0.0 >= seen && *p.6 == Motion::Free);
+    entered.energy += new.fold(0.0, |e, (_, x, v, w, m, i, _)| e + mechanical_energy(m.0, i.0, x.0, v.0, w.0, solver.gravity));
+    entered.counted = count;
+}
+
 /// Puts the generators' particles into the world.
 pub struct SpawnPlugin {
     batches: Vec<SpawnBatch>,
@@ -142,6 +169,10 @@ impl Plugin for SpawnPlugin {
         schedule.add_systems(spawn_due.run_if(pending).in_set(SpawnSystems::Particles));
         // Particles due at t = 0 exist from the start (the Spawn stage's own function).
         spawn_due(world);
+        let counted = world.query_filtered::<(), With<Particle>>().iter(world).len() as u32;
+        world.insert_resource(EnteredEnergy { energy: 0.0, counted });
+        world.resource_mut::<EnergyTerms>().register_datum_dependent("entered", Account::Input, |world| world.resource::<EnteredEnergy>().energy);
+        schedule.add_systems(count_entered_energy.in_set(DiagnosticsSystems::Terms));
         Ok(())
     }
 }

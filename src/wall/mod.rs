@@ -9,6 +9,7 @@
 //! mesh its triangles' winding (either turned by `side: Flip`).
 
 pub mod config;
+pub mod energy;
 pub mod geometry;
 pub mod mesh_contact;
 pub mod penetration;
@@ -28,7 +29,10 @@ use crate::world::material::InteractionTable;
 use crate::world::table::{single_table, split_by_chunks, ForceQuery, CHUNK};
 use crate::plugin::{BuildCtx, Plugin};
 use crate::world::index::ParticleSummary;
-use crate::schedule::{ContactSystems, Stage};
+use crate::schedule::{stepping, ContactSystems, DiagnosticsSystems, Stage};
+use crate::world::energy::{Account, EnergyTerms};
+use crate::contact::energy::ContactLosses;
+use energy::{accrue_wall_energy, wall_elastic_energy, WallEnergy};
 use crate::world::time::{Clock, StepParams};
 use bevy_ecs::prelude::*;
 use geometry::{closest_point_on_rectangle, rectangle_hit};
@@ -428,7 +432,7 @@ impl Plugin for WallContactPlugin {
     fn energy_input(&self) -> bool {
         self.walls.iter().any(|w| w.velocity != DVec3::ZERO)
     }
-    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+    fn build(&self, ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
         for (i, wall) in self.walls.iter().enumerate() {
             world.spawn((WallIndex(i as u16), wall.clone(), WallOffset::default()));
         }
@@ -450,6 +454,16 @@ impl Plugin for WallContactPlugin {
         schedule.add_systems(compute_wall_contacts.in_set(ContactSystems::Walls));
         if self.energy_input() {
             schedule.add_systems(move_walls.in_set(Stage::IntegrateFirst));
+        }
+        let mut terms = world.resource_mut::<EnergyTerms>();
+        terms.register("contact_elastic", Account::Held, wall_elastic_energy);
+        if ctx.ledger {
+            ContactLosses::register::<WallEnergy>(&mut terms, self.config.rolling);
+            if self.energy_input() {
+                terms.register("input", Account::Input, |w| w.resource::<WallEnergy>().input);
+            }
+            world.init_resource::<WallEnergy>();
+            schedule.add_systems(accrue_wall_energy.run_if(stepping).in_set(DiagnosticsSystems::Terms));
         }
         Ok(())
     }
