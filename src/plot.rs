@@ -53,6 +53,22 @@ fn tick(v: &f64) -> String {
 
 /// Writes a 900 × 560 PNG with the curves; the error says which file could not be written.
 pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve]) -> Result<(), String> {
+    draw(path, title, x_label, y_label, curves, &tick, &tick, false)
+}
+
+/// [`line_plot`] on logarithmic axes, each point marked (positive values only: others are
+/// left out), e.g. a sweep's error against its wall time.
+pub fn log_log_plot(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve]) -> Result<(), String> {
+    let logs: Vec<Curve> = curves
+        .iter()
+        .map(|c| Curve { label: c.label, points: c.points.iter().filter(|p| p.0 > 0.0 && p.1 > 0.0).map(|p| (p.0.log10(), p.1.log10())).collect() })
+        .collect();
+    let power = |v: &f64| format!("{:.1e}", 10f64.powf(*v));
+    draw(path, title, x_label, y_label, &logs, &power, &power, true)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn draw(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve], x_tick: &dyn Fn(&f64) -> String, y_tick: &dyn Fn(&f64) -> String, markers: bool) -> Result<(), String> {
     register_font();
     let fail = |e: &dyn std::fmt::Display| format!("cannot draw {}: {e}", path.display());
     let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
@@ -72,7 +88,8 @@ pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, curves:
         .y_desc(y_label)
         .label_style((FONT, 15))
         .axis_desc_style((FONT, 18))
-        .y_label_formatter(&tick)
+        .x_label_formatter(x_tick)
+        .y_label_formatter(y_tick)
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(|e| fail(&e))?;
@@ -81,6 +98,9 @@ pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, curves:
         let series = chart.draw_series(LineSeries::new(curve.points.iter().copied(), color.stroke_width(2))).map_err(|e| fail(&e))?;
         if !curve.label.is_empty() {
             series.label(curve.label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+        }
+        if markers {
+            chart.draw_series(curve.points.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(|e| fail(&e))?;
         }
     }
     if curves.iter().any(|c| !c.label.is_empty()) {

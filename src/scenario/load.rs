@@ -21,10 +21,15 @@ pub fn load_file(path: &Path) -> Result<(Scenario, Source), ScenarioError> {
 
 /// Parses scenario text; `file` names it in errors.
 pub fn parse_str(file: &str, text: &str) -> Result<Scenario, ScenarioError> {
+    load_ron(file, text)
+}
+
+/// Parses RON text (a scenario, a sweep) with located, hinted errors; `file` names it.
+pub fn load_ron<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Result<T, ScenarioError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     ron::Options::default()
         .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
-        .from_str::<Scenario>(text)
+        .from_str::<T>(text)
         .map_err(|e| {
             let message = e.code.to_string();
             let err = ScenarioError::at(file, text, e.span.start.line, e.span.start.col, message.clone());

@@ -13,7 +13,7 @@ mod scene;
 
 pub use crate::world::error::ScenarioError;
 pub use crate::world::locate::{At, Source};
-pub use load::{load_file, parse_str};
+pub use load::{load_file, load_ron, parse_str};
 pub use crate::spawn::SpawnBatch;
 pub use scene::Scene;
 
@@ -99,6 +99,9 @@ pub struct Solver {
     /// created, as a fraction of the smaller radius (default 0.01); bonded pairs are exempt.
     #[serde(default = "default_overlap_tolerance", deserialize_with = "non_negative")]
     pub overlap_tolerance: f64,
+    /// Perturbs the initial positions of the free particles (an ensemble member; default none).
+    #[serde(default)]
+    pub perturb: Option<crate::spawn::config::Perturbation>,
     /// Wall overlap, as a fraction of the particle's radius, beyond which the run stops
     /// (default 0.3; see `wall::penetration`).
     #[serde(default = "default_max_wall_penetration", deserialize_with = "positive")]

@@ -35,7 +35,7 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
     check_names(s, src)?;
     let materials = resolve_materials(&s.materials, src)?;
     let bond_types = resolve_bond_types(&s.bond_types, src)?;
-    let spawned = resolve_generators(&s.generators, &materials, &bond_types, s.solver.max_particles, src)?;
+    let spawned = resolve_generators(&s.generators, &materials, &bond_types, s.solver.max_particles, s.solver.perturb, src)?;
     let auto_bonds = resolve_auto_bonds(&s.auto_bonds, &materials, &bond_types, src)?;
     let walls = resolve_walls(&s.walls, &materials, base, src)?;
     let wall_materials: Vec<u16> = walls.iter().map(|w| w.material).collect();

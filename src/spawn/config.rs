@@ -171,3 +171,17 @@ pub enum RimEdges {
     /// its top and bottom edges left to the cables.
     Sides,
 }
+
+/// A perturbation of the initial state (`solver.perturb`): every free particle is moved by
+/// up to `size` × its radius along each axis, the same for the same seed. Copies of one
+/// scene with different seeds are an ensemble: a granular flow is chaotic, and the spread
+/// of an observable over the ensemble is the least difference that means anything.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Perturbation {
+    /// Largest displacement along each axis, fraction of the particle's radius.
+    #[serde(deserialize_with = "positive")]
+    pub size: f64,
+    /// Seed of the displacements.
+    pub seed: u64,
+}

@@ -116,6 +116,14 @@ pub fn ring(center: DVec3, axis: DVec3, ring_radius: f64, radius: f64, count: u3
         .collect()
 }
 
+/// A displacement of up to `size` along each axis, the same for the same (seed, id): the
+/// perturbation of one particle of an ensemble member.
+pub fn jitter(seed: u64, id: u32, size: f64) -> DVec3 {
+    let mut rng = SplitMix64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ u64::from(id));
+    let mut u = || 2.0 * rng.next_f64() - 1.0;
+    DVec3::new(u(), u(), u()) * size
+}
+
 /// SplitMix64: a tiny, well-mixed generator; the seed fully determines the packing.
 struct SplitMix64(u64);
 

@@ -1,7 +1,7 @@
 //! Resolving the `generators` section: layouts to particles, groups, ids in spawn order,
 //! the bonds a cable or net makes, and the Rayleigh step of the particles placed.
 
-use super::config::{GeneratorSpec, Layout, RimEdges};
+use super::config::{GeneratorSpec, Layout, Perturbation, RimEdges};
 use super::generators::{self, Placed};
 use super::SpawnBatch;
 use crate::bond::resolve::ResolvedBondTypes;
@@ -35,6 +35,7 @@ pub fn resolve_generators(
     materials: &MaterialTable,
     bond_types: &ResolvedBondTypes,
     max_particles: u64,
+    perturb: Option<Perturbation>,
     src: &Source,
 ) -> Result<Spawned, ScenarioError> {
     let mut groups = vec!["default".to_owned()];
@@ -177,6 +178,11 @@ pub fn resolve_generators(
         for p in &mut batch.particles {
             p.id = ParticleId(next_id);
             next_id += 1;
+        }
+    }
+    if let Some(p) = perturb {
+        for b in batches.iter_mut().flat_map(|b| &mut b.particles).filter(|b| b.motion == Motion::Free) {
+            b.position.0 += generators::jitter(p.seed, b.id.0, p.size * b.radius.0);
         }
     }
     Ok(Spawned { batches, groups, materials_used, rayleigh_dt, summary })
