@@ -24,6 +24,7 @@ pub mod schedule;
 pub mod sim;
 pub mod spawn;
 pub mod study;
+pub mod sweep;
 pub mod wall;
 pub mod world;
 

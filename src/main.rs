@@ -32,6 +32,18 @@ enum Command {
         #[arg(long)]
         steps: Option<u64>,
     },
+    /// Error against run time: run a sweep file's settings (time step, stiffness, skin) and
+    /// report each observable's error, the wall time and the cheapest setting within tolerance.
+    Sweep {
+        /// Sweep file (RON), see `sweeps/`.
+        sweep: PathBuf,
+        /// Output folder (default: runs/<sweep name>); sweep.csv there is resumed.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads of each run (overrides the scenario; 0 = all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// Validate a scenario and print its time step and the systems it will run.
     Check {
         /// Scenario file (RON).
@@ -92,6 +104,7 @@ fn main() -> ExitCode {
     let path = match &cli.command {
         Command::Run { scenario, .. } | Command::Check { scenario } => scenario.clone(),
         Command::Estimate(args) => return cli::estimate::estimate(args),
+        Command::Sweep { sweep, out, threads } => return cli::sweep::sweep(sweep, out.clone(), *threads),
         Command::Plot { column, out, scale, label, title, runs } => return cli::plot::plot(column, out, *scale, label.as_deref(), title, runs),
         Command::Calibrate { diameter, youngs_modulus, break_force, poisson, sphere_radius, shear_ratio, write } => {
             let targets = flexdem::study::calibrate::CableTargets {
@@ -117,7 +130,7 @@ fn main() -> ExitCode {
     }
     match cli.command {
         Command::Check { .. } => cli::check::check(&scene),
-        Command::Calibrate { .. } | Command::Estimate { .. } | Command::Plot { .. } => unreachable!("handled above"),
+        Command::Calibrate { .. } | Command::Estimate { .. } | Command::Plot { .. } | Command::Sweep { .. } => unreachable!("handled above"),
         Command::Run { out, threads, steps, .. } => {
             if let Some(out) = out {
                 scene.out_dir = out;

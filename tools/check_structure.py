@@ -17,7 +17,7 @@ The rules (table RULES below):
  2. Kernels — files whose first line starts with `//! Kernel:` — use no `bevy_ecs`, no
     `crate::scenario` and no `Plugin` (identifiers in code, not in comments).
  3. No plugin imports the scenario root: `crate::scenario` appears only in the files of
-    the rule's `allowed` list (src/scenario/, src/sim.rs, src/cli/, src/study/, src/lib.rs,
+    the rule's `allowed` list (src/scenario/, src/sim.rs, src/cli/, src/study/, src/sweep/, src/lib.rs,
     src/main.rs).
  4. Plugins order against each other only through the sub-sets of src/schedule.rs: no
     `.after(crate::…)` / `.before(crate::…)` anywhere in src/.
@@ -68,7 +68,7 @@ RULES = [
     },
     {
         "id": 3, "enforced": True, "kind": "scenario_root", "module": "scenario",
-        "allowed": ["src/scenario/", "src/sim.rs", "src/cli/", "src/study/", "src/lib.rs", "src/main.rs"],
+        "allowed": ["src/scenario/", "src/sim.rs", "src/cli/", "src/study/", "src/sweep/", "src/lib.rs", "src/main.rs"],
         "statement": "no plugin imports the scenario root: crate::scenario only in src/scenario/, src/sim.rs, src/cli/, src/study/, src/lib.rs, src/main.rs",
         "hint": "read the resolved values from a resource or parameter struct that the scenario/sim side builds and inserts, not the scenario types",
     },

@@ -5,3 +5,4 @@ pub mod check;
 pub mod estimate;
 pub mod plot;
 pub mod run;
+pub mod sweep;

@@ -1,0 +1,165 @@
+//! `flexdem sweep`: error against run time. The shipped sweep of Chung & Ooi test 1 shows
+//! velocity Verlet's second order in the peak force against Hertz's closed form; an
+//! interrupted sweep resumes without redoing a recorded run; an ensemble's members are
+//! perturbed copies whose spread is reported; a setting the scenario refuses is recorded
+//! as refused, not run.
+
+mod common;
+use common::flexdem;
+use flexdem::sweep::observe::order_of_convergence;
+use flexdem::sweep::record::{read, RunRecord};
+use std::path::{Path, PathBuf};
+
+fn out_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("flexdem-sweep-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn repo(path: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path).display().to_string()
+}
+
+fn runs(dir: &Path, names: &[&str]) -> Vec<RunRecord> {
+    read(&dir.join("sweep.csv"), &names.iter().map(|s| s.to_string()).collect::<Vec<_>>()).unwrap()
+}
+
+#[test]
+fn the_peak_force_of_chung_ooi_1_converges_at_second_order_in_dt() {
+    let dir = out_dir("co1");
+    let (code, stderr) = flexdem(&["sweep", &repo("sweeps/chung_ooi_1_dt.ron"), "--out", dir.to_str().unwrap(), "--threads", "1"]);
+    assert_eq!(code, 0, "{stderr}");
+    let runs = runs(&dir, &["peak_force", "kinetic_after"]);
+    assert_eq!(runs.len(), 5);
+    let hertz = 10696.889;
+    let err: Vec<(f64, f64)> = runs.iter().map(|r| (r.dt, (r.observables[0].unwrap() - hertz).abs() / hertz)).collect();
+    for r in &runs {
+        println!("dt {:.3e}: peak {:.4} N, kinetic after {:.8} J, {:.2} s", r.dt, r.observables[0].unwrap(), r.observables[1].unwrap(), r.wall);
+    }
+    // Halving dt divides the error by about 4 at every step of the sweep down to 16 % of
+    // the Rayleigh step (20 steps per contact); at 32 % (10 steps) it is out of the
+    // asymptotic range.
+    for w in err[..4].windows(2) {
+        let ratio = w[1].1 / w[0].1;
+        assert!((3.0..5.5).contains(&ratio), "error ratio {ratio:.2} between dt {:.2e} and {:.2e}", w[0].0, w[1].0);
+    }
+    let order = order_of_convergence(&err).unwrap();
+    assert!((1.8..2.2).contains(&order), "observed order {order:.3}");
+    assert!(err[0].1 < 1e-3, "at 2 % of the Rayleigh step the peak is within 0.1 % of Hertz: {:.2e}", err[0].1);
+    // The report states the order and recommends the cheapest setting within 0.1 %.
+    let md = std::fs::read_to_string(dir.join("sweep.md")).unwrap();
+    assert!(md.contains(&format!("- peak_force: {order:.2}")), "{md}");
+    assert!(md.contains("Recommended: setting"), "{md}");
+    assert!(dir.join("error_vs_wall_time.png").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The shipped sweep with three settings (0.04, 0.08, 0.16 of the Rayleigh step).
+fn small_sweep(dir: &Path, extra: &str) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let file = dir.join("small.ron");
+    std::fs::write(
+        &file,
+        format!(
+            "(name: \"small\", scenario: \"{}\",
+              knobs: [Dt([RayleighFraction(0.04), RayleighFraction(0.08), RayleighFraction(0.16)])],
+              observables: [(name: \"peak_force\", column: \"contact_normal_force_N\", measure: Max)],
+              {extra})",
+            repo("scenarios/verification/chung_ooi_1.ron")
+        ),
+    )
+    .unwrap();
+    file
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_without_redoing_its_recorded_runs() {
+    let dir = out_dir("resume");
+    let file = small_sweep(&dir, "");
+    let out = dir.join("out");
+    let args = ["sweep", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--threads", "1"];
+    let (code, stderr) = flexdem(&args);
+    assert_eq!(code, 0, "{stderr}");
+    let full = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    // As a sweep stopped during its third run leaves it: the first two rows.
+    let two: String = full.lines().take(3).map(|l| format!("{l}\n")).collect();
+    std::fs::write(out.join("sweep.csv"), &two).unwrap();
+    let (code, stderr) = flexdem(&args);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains("3 runs, 2 recorded already") && stderr.contains("1 to go"), "{stderr}");
+    let resumed = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert!(resumed.starts_with(&two), "the recorded rows are kept as they were");
+    let names = ["peak_force"];
+    let (a, b) = (runs(&out, &names), read_text(&full, &names));
+    assert_eq!(a.len(), 3);
+    assert_eq!(a[2].observables, b[2].observables, "the redone run gives the same peak, bit for bit");
+    // A sweep file with other observables does not resume into this one.
+    let other = small_sweep(&dir, "").with_file_name("other.ron");
+    std::fs::write(&other, std::fs::read_to_string(&file).unwrap().replace("name: \"peak_force\"", "name: \"peak\"")).unwrap();
+    let (code, stderr) = flexdem(&["sweep", other.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("was written by another sweep"), "{stderr}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+fn read_text(csv: &str, names: &[&str]) -> Vec<RunRecord> {
+    let path = std::env::temp_dir().join(format!("flexdem-sweep-text-{}.csv", std::process::id()));
+    std::fs::write(&path, csv).unwrap();
+    let r = read(&path, &names.iter().map(|s| s.to_string()).collect::<Vec<_>>()).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    r
+}
+
+#[test]
+fn ensemble_members_are_perturbed_copies_and_their_spread_is_reported() {
+    let dir = out_dir("ensemble");
+    let file = small_sweep(&dir, "ensemble: (runs: 3, jitter: 1e-6), reference_setting: 0");
+    let out = dir.join("out");
+    let (code, stderr) = flexdem(&["sweep", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--threads", "1"]);
+    assert_eq!(code, 0, "{stderr}");
+    let runs = runs(&out, &["peak_force"]);
+    assert_eq!(runs.len(), 9, "3 settings × 3 members");
+    for s in 0..3 {
+        let peaks: Vec<f64> = runs.iter().filter(|r| r.setting == s).map(|r| r.observables[0].unwrap()).collect();
+        // Offsets of 1e-6 R move the impact by a few nanoseconds: the peaks differ, by
+        // far less than the step's own error.
+        assert!(peaks[0] != peaks[1] && peaks[1] != peaks[2], "members differ: {peaks:?}");
+        let spread = peaks.iter().fold(0.0f64, |a, &p| a.max((p - peaks[0]).abs())) / peaks[0];
+        assert!(spread < 1e-4, "spread {spread:.2e}");
+    }
+    let md = std::fs::read_to_string(out.join("sweep.md")).unwrap();
+    assert!(md.contains(" ± "), "mean ± spread in the table:\n{md}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_setting_above_the_stability_bound_is_recorded_as_refused() {
+    let dir = out_dir("refused");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("refused.ron");
+    std::fs::write(
+        &file,
+        format!(
+            "(name: \"refused\", scenario: \"{}\",
+              knobs: [Dt([RayleighFraction(0.05), Fixed(1e-3)])],
+              observables: [(name: \"peak_force\", column: \"contact_normal_force_N\", measure: Max)])",
+            repo("scenarios/verification/chung_ooi_1.ron")
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (code, stderr) = flexdem(&["sweep", file.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 3, "a refused setting is reported by the exit code: {stderr}");
+    let runs = runs(&out, &["peak_force"]);
+    assert_eq!(runs[0].status, "ok");
+    assert!(runs[1].status.starts_with("refused:") && runs[1].status.contains("Rayleigh limit"), "{}", runs[1].status);
+    let md = std::fs::read_to_string(out.join("sweep.md")).unwrap();
+    assert!(md.contains("refused"), "{md}");
+    // An unknown column is an error located in the sweep file, before any run.
+    let bad = dir.join("bad.ron");
+    std::fs::write(&bad, std::fs::read_to_string(&file).unwrap().replace("contact_normal_force_N", "contact_force_kN")).unwrap();
+    let (code, stderr) = flexdem(&["sweep", bad.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("bad.ron:3:") && stderr.contains("no column \"contact_force_kN\"") && stderr.contains("contact_normal_force_N"), "{stderr}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
