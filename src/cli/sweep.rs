@@ -62,7 +62,7 @@ pub fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitC
         runs.len() - todo.len(),
         csv.display(),
         todo.len(),
-        threads
+        pool.current_num_threads()
     );
     let stop = flexdem::interrupt::StopRequest::on_signals().unwrap_or_else(|e| {
         eprintln!("warning: cannot catch SIGINT/SIGTERM ({e}): a Ctrl-C loses the run in progress");

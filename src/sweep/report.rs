@@ -177,6 +177,13 @@ pub fn markdown(spec: &SweepSpec, report: &Report, command: &str) -> String {
 /// One sentence: the cheapest setting within the tolerance, or that none is.
 pub fn recommendation(spec: &SweepSpec, report: &Report) -> String {
     match report.recommended.and_then(|k| report.settings.iter().find(|s| s.setting == k)) {
+        // The reference setting is within any tolerance of itself: say what that means.
+        Some(s) if s.setting == spec.reference_setting && spec.observables.iter().any(|o| o.reference.is_none()) => format!(
+            "No setting cheaper than the reference (setting {}, {}) is within {} of it on every observable: keep it, or widen the tolerance.",
+            s.setting,
+            s.label,
+            pct(spec.tolerance)
+        ),
         Some(s) => {
             let worst = s.errors.iter().flatten().fold(0.0f64, |a, &b| a.max(b));
             format!("Recommended: setting {} ({}), the cheapest within {}: {:.3e} s of wall time, largest error {}.", s.setting, s.label, pct(spec.tolerance), s.wall, pct(worst))
