@@ -163,3 +163,41 @@ fn a_setting_above_the_stability_bound_is_recorded_as_refused() {
     assert!(stderr.contains("bad.ron:3:") && stderr.contains("no column \"contact_force_kN\"") && stderr.contains("contact_normal_force_N"), "{stderr}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_softer_material_lowers_the_peak_force_as_hertz_says_and_the_skin_changes_nothing() {
+    // F_max ∝ E*^(2/5) at a given impact speed (m* and R* fixed): a shear-modulus scale of
+    // 0.1 (E scales with G at the same ν) gives 0.1^0.4 = 0.398 of the force.
+    let dir = out_dir("knobs");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("knobs.ron");
+    std::fs::write(
+        &file,
+        format!(
+            "(name: \"knobs\", scenario: \"{}\",
+              knobs: [ShearModulusScale(materials: [\"glass\"], values: [1.0, 0.1]), Skin([0.001, 0.004]), Dt([RayleighFraction(0.02)])],
+              observables: [(name: \"peak_force\", column: \"contact_normal_force_N\", measure: Max)])",
+            repo("scenarios/verification/chung_ooi_1.ron")
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (code, stderr) = flexdem(&["sweep", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--threads", "1"]);
+    assert_eq!(code, 0, "{stderr}");
+    let runs = runs(&out, &["peak_force"]);
+    let peak = |s: usize| runs.iter().find(|r| r.setting == s).unwrap().observables[0].unwrap();
+    // Settings: (scale 1, skin 1 mm), (1, 4 mm), (0.1, 1 mm), (0.1, 4 mm).
+    assert_eq!(peak(0), peak(1), "the skin is speed only: the same peak, bit for bit");
+    assert_eq!(peak(2), peak(3));
+    let ratio = peak(2) / peak(0);
+    assert!((ratio / 0.1f64.powf(0.4) - 1.0).abs() < 1e-3, "F(0.1 G) / F(G) = {ratio:.5}, Hertz 0.39811");
+    // The dt of a RayleighFraction follows the softer material: √10 times longer.
+    let dt = |s: usize| runs.iter().find(|r| r.setting == s).unwrap().dt;
+    assert!((dt(2) / dt(0) / 10f64.sqrt() - 1.0).abs() < 1e-9);
+    // A material the scenario does not have is named, located in the sweep file.
+    std::fs::write(&file, std::fs::read_to_string(&file).unwrap().replace("[\"glass\"]", "[\"steel\"]")).unwrap();
+    let (code, stderr) = flexdem(&["sweep", file.to_str().unwrap(), "--out", dir.join("out2").to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("knobs.ron:2:") && stderr.contains("no material \"steel\""), "{stderr}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -87,9 +87,10 @@ pub fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
         Ok(()) => {}
     }
     println!(
-        "done: {} steps to t = {:.4} s in {:.2} s wall time, {:.3e} particle-steps/s",
+        "done: {} steps to t = {} s in {:.2} s wall time, {:.3e} particle-steps/s",
         clock.step,
-        clock.time,
+        // A verification impact lasts microseconds: "0.0000 s" would hide it.
+        if clock.time < 0.01 { format!("{:.4e}", clock.time) } else { format!("{:.4}", clock.time) },
         wall,
         n * clock.step as f64 / wall
     );
