@@ -81,14 +81,21 @@ fn an_interrupted_sweep_resumes_without_redoing_its_recorded_runs() {
     let (code, stderr) = flexdem(&args);
     assert_eq!(code, 0, "{stderr}");
     let full = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
-    // As a sweep stopped during its third run leaves it: the first two rows.
+    // As a sweep stopped during its third run leaves it: the first two rows (and, had the
+    // stop come in the middle of an append, the start of a third: dropped, and redone).
     let two: String = full.lines().take(3).map(|l| format!("{l}\n")).collect();
-    std::fs::write(out.join("sweep.csv"), &two).unwrap();
+    std::fs::write(out.join("sweep.csv"), format!("{two}2,0,dt=Rayle")).unwrap();
     let (code, stderr) = flexdem(&args);
     assert_eq!(code, 0, "{stderr}");
     assert!(stderr.contains("3 runs, 2 recorded already") && stderr.contains("1 to go"), "{stderr}");
     let resumed = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     assert!(resumed.starts_with(&two), "the recorded rows are kept as they were");
+    // A sweep file whose settings differ does not resume into these rows either.
+    let finer = file.with_file_name("finer.ron");
+    std::fs::write(&finer, std::fs::read_to_string(&file).unwrap().replace("RayleighFraction(0.04)", "RayleighFraction(0.03)")).unwrap();
+    let (code, stderr) = flexdem(&["sweep", finer.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("which this sweep file does not make"), "{stderr}");
     let names = ["peak_force"];
     let (a, b) = (runs(&out, &names), read_text(&full, &names));
     assert_eq!(a.len(), 3);
@@ -155,6 +162,21 @@ fn a_setting_above_the_stability_bound_is_recorded_as_refused() {
     assert!(runs[1].status.starts_with("refused:") && runs[1].status.contains("Rayleigh limit"), "{}", runs[1].status);
     let md = std::fs::read_to_string(out.join("sweep.md")).unwrap();
     assert!(md.contains("refused"), "{md}");
+    // Refused first: the sweep goes on with the next setting, and has no speed-up to show.
+    let first = dir.join("first.ron");
+    std::fs::write(&first, std::fs::read_to_string(&file).unwrap().replace("Dt([RayleighFraction(0.05), Fixed(1e-3)])", "Dt([Fixed(1e-3), RayleighFraction(0.05)])")).unwrap();
+    let out_first = dir.join("out_first");
+    let (code, stderr) = flexdem(&["sweep", first.to_str().unwrap(), "--out", out_first.to_str().unwrap()]);
+    assert_eq!(code, 3, "{stderr}");
+    let runs_first = read(&out_first.join("sweep.csv"), &["peak_force".to_owned()]).unwrap();
+    assert!(runs_first[0].status.starts_with("refused:") && runs_first[1].status == "ok");
+    assert!(!std::fs::read_to_string(out_first.join("sweep.md")).unwrap().contains("inf"));
+    // A given reference of zero has no relative error: refused where it is written.
+    let zero = dir.join("zero.ron");
+    std::fs::write(&zero, std::fs::read_to_string(&file).unwrap().replace("measure: Max)", "measure: Max, reference: Some(0.0))")).unwrap();
+    let (code, stderr) = flexdem(&["sweep", zero.to_str().unwrap(), "--out", dir.join("out_zero").to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("zero.ron:3:") && stderr.contains("has no relative error"), "{stderr}");
     // An unknown column is an error located in the sweep file, before any run.
     let bad = dir.join("bad.ron");
     std::fs::write(&bad, std::fs::read_to_string(&file).unwrap().replace("contact_normal_force_N", "contact_force_kN")).unwrap();

@@ -69,7 +69,7 @@ RULES = [
     {
         "id": 3, "enforced": True, "kind": "scenario_root", "module": "scenario",
         "allowed": ["src/scenario/", "src/sim.rs", "src/cli/", "src/study/", "src/sweep/", "src/lib.rs", "src/main.rs"],
-        "statement": "no plugin imports the scenario root: crate::scenario only in src/scenario/, src/sim.rs, src/cli/, src/study/, src/lib.rs, src/main.rs",
+        "statement": "no plugin imports the scenario root: crate::scenario only in src/scenario/, src/sim.rs, src/cli/, src/study/, src/sweep/, src/lib.rs, src/main.rs",
         "hint": "read the resolved values from a resource or parameter struct that the scenario/sim side builds and inserts, not the scenario types",
     },
     {

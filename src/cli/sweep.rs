@@ -22,10 +22,16 @@ pub fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitC
         sweep.out_dir = out;
     }
     let runs = sweep.runs();
-    // The first run's scene stands for the base scenario: it must resolve and write every
-    // observable's column, or nothing runs.
-    let first = match sweep.scene(runs[0]).and_then(|s| sweep.check_columns(&s).map(|_| s)) {
-        Ok(scene) => scene,
+    // The first setting the scenario accepts stands for the base scenario: it must write
+    // every observable's column, or nothing runs. If it accepts none, its first refusal says why.
+    let first = match runs.iter().map(|&r| sweep.scene(r)).find(|s| s.is_ok()).unwrap_or_else(|| sweep.scene(runs[0])) {
+        Ok(scene) => match sweep.check_columns(&scene) {
+            Ok(()) => scene,
+            Err(e) => {
+                eprintln!("{e}");
+                return ExitCode::from(2);
+            }
+        },
         Err(e) => {
             eprintln!("{e}");
             return ExitCode::from(2);
@@ -45,7 +51,15 @@ pub fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitC
         eprintln!("error: cannot create {}: {e}", sweep.out_dir.display());
         return ExitCode::from(4);
     }
-    let done = match record::read(&csv, &names) {
+    match record::repair(&csv) {
+        Ok(true) => eprintln!("warning: {} ended in an incomplete row (a stop during its append): dropped, that run is redone", csv.display()),
+        Ok(false) => {}
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(4);
+        }
+    }
+    let done = match record::read(&csv, &names).and_then(|d| sweep.check_recorded(&d, &csv).map(|_| d)) {
         Ok(done) => done,
         Err(e) => {
             eprintln!("error: {e}");
@@ -163,8 +177,10 @@ fn write_report(sweep: &Sweep, names: &[String], csv: &Path) -> ExitCode {
     }
     println!("{}", recommendation(&sweep.spec, &report));
     for (o, p) in sweep.spec.observables.iter().zip(&report.orders) {
-        if let Some(p) = p {
-            println!("observed order of convergence in dt of {}: {p:.2}", o.name);
+        match p {
+            Some((p, true)) => println!("observed order of convergence in dt of {}: {p:.2}", o.name),
+            Some((p, false)) => println!("slope of log error against log dt of {}: {p:.2} (not monotone: not an asymptotic order)", o.name),
+            None => {}
         }
     }
     if runs.iter().any(|r| r.status != "ok") {

@@ -91,12 +91,36 @@ impl Sweep {
             if s.observables[..k].iter().any(|p| p.name == o.name) {
                 return Err(src.error_in(&[At::Field("observables"), At::Item(k), At::Field("name")], format!("two observables are named \"{}\"", o.name)));
             }
+            if let Some(r) = o.reference.filter(|r| !(r.is_finite() && *r != 0.0)) {
+                return Err(src
+                    .error_in(&[At::Field("observables"), At::Item(k), At::Field("reference")], format!("a reference of {r} has no relative error"))
+                    .with_hint("errors are relative to the reference: give a finite, non-zero value, or leave it out to compare with the reference setting"));
+            }
         }
         if s.reference_setting >= self.settings.len() {
             return Err(src.error_in(&[At::Field("reference_setting")], format!("there are {} settings (0 to {})", self.settings.len(), self.settings.len() - 1)));
         }
         if s.ensemble.runs == 0 {
             return Err(src.error_in(&[At::Field("ensemble"), At::Field("runs")], "an ensemble needs at least one run"));
+        }
+        Ok(())
+    }
+
+    /// Whether recorded runs belong to this sweep: each row's setting exists with the same
+    /// label, and its member is within the ensemble. The error names the first that does not.
+    pub fn check_recorded(&self, runs: &[RunRecord], csv: &Path) -> Result<(), String> {
+        for r in runs {
+            let expected = (r.setting < self.settings.len()).then(|| self.label(r.setting));
+            if expected.as_deref() != Some(r.label.as_str()) || r.member >= self.spec.ensemble.runs {
+                return Err(format!(
+                    "{} holds run (setting {}, member {}: {}), which this sweep file does not make ({}): move the file away to start afresh",
+                    csv.display(),
+                    r.setting,
+                    r.member,
+                    r.label,
+                    expected.map_or("no such setting".to_owned(), |l| format!("its setting {} is {l}, with {} members", r.setting, self.spec.ensemble.runs))
+                ));
+            }
         }
         Ok(())
     }
@@ -137,9 +161,8 @@ impl Sweep {
                     }
                 }
             }
-            if run.member > 0 {
-                s.solver.perturb = Some(Perturbation { size: jitter, seed: run.member as u64 });
-            }
+            // Member 0 is the scene as written minus any perturbation; the others are seeded by their number.
+            s.solver.perturb = (run.member > 0).then_some(Perturbation { size: jitter, seed: run.member as u64 });
             s.outputs.retain(|o| matches!(o, OutputSpec::Csv { .. }));
         })?;
         if let Some((k, name)) = unknown {

@@ -45,11 +45,12 @@ pub fn header(observables: &[String]) -> Vec<String> {
 /// The runs already in `path` (none if it does not exist). A file written by a sweep with
 /// other observables is an error: resuming into it would mix two sweeps.
 pub fn read(path: &Path, observables: &[String]) -> Result<Vec<RunRecord>, String> {
-    if !path.exists() {
+    // An empty file is what a sweep stopped before its first row leaves.
+    if std::fs::metadata(path).map_or(true, |m| m.len() == 0) {
         return Ok(Vec::new());
     }
     let fail = |e: &dyn std::fmt::Display| format!("cannot read {}: {e}", path.display());
-    let mut reader = csv::Reader::from_path(path).map_err(|e| fail(&e))?;
+    let mut reader = csv::ReaderBuilder::new().flexible(true).from_path(path).map_err(|e| fail(&e))?;
     let found: Vec<String> = reader.headers().map_err(|e| fail(&e))?.iter().map(str::to_owned).collect();
     if found != header(observables) {
         return Err(format!(
@@ -59,8 +60,16 @@ pub fn read(path: &Path, observables: &[String]) -> Result<Vec<RunRecord>, Strin
         ));
     }
     let mut runs = Vec::new();
-    for (k, row) in reader.records().enumerate() {
-        let row = row.map_err(|e| fail(&e))?;
+    let rows: Vec<csv::StringRecord> = reader.records().collect::<Result<_, _>>().map_err(|e| fail(&e))?;
+    let last = rows.len().saturating_sub(1);
+    for (k, row) in rows.into_iter().enumerate() {
+        if row.len() != found.len() {
+            // A row cut by a stop in the middle of its append is dropped (its run is redone).
+            if k == last {
+                break;
+            }
+            return Err(format!("{}: row {} has {} fields, the header {}", path.display(), k + 2, row.len(), found.len()));
+        }
         let bad = |what: &str| format!("{}: row {} has no valid {what}", path.display(), k + 2);
         let num = |i: usize| row.get(i).and_then(|v| v.parse::<f64>().ok());
         runs.push(RunRecord {
@@ -76,6 +85,19 @@ pub fn read(path: &Path, observables: &[String]) -> Result<Vec<RunRecord>, Strin
         });
     }
     Ok(runs)
+}
+
+/// Cuts an incomplete last row (a stop in the middle of an append: every complete row
+/// ends with a newline) so that the next append starts on a line of its own. Returns
+/// whether it cut one.
+pub fn repair(path: &Path) -> Result<bool, String> {
+    let Ok(text) = std::fs::read(path) else { return Ok(false) };
+    if text.is_empty() || text.ends_with(b"\n") {
+        return Ok(false);
+    }
+    let keep = text.iter().rposition(|&b| b == b'\n').map_or(0, |k| k + 1);
+    std::fs::write(path, &text[..keep]).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    Ok(true)
 }
 
 /// Appends one run to `path` (with the header first if the file is new) and flushes it.
@@ -94,7 +116,7 @@ pub fn append(path: &Path, observables: &[String], run: &RunRecord) -> Result<()
         format!("{:e}", run.dt),
         run.steps.to_string(),
         run.particles.to_string(),
-        format!("{:.4}", run.wall),
+        format!("{:e}", run.wall),
         format!("{:.4e}", run.speed()),
         run.status.clone(),
     ];

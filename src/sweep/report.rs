@@ -47,9 +47,11 @@ pub struct Report {
     pub settings: Vec<SettingSummary>,
     /// The reference value of each observable (`None`: its reference setting has none).
     pub references: Vec<Option<f64>>,
-    /// The observed order of convergence in dt of each observable, when dt is the only knob
-    /// with several values.
-    pub orders: Vec<Option<f64>>,
+    /// The observed order of convergence in dt of each observable (the least-squares slope
+    /// of log error against log dt), when dt is the only knob with several values, and
+    /// whether the error grows monotonically with dt (if not, the slope is a fit over a
+    /// range that is not asymptotic, not an order).
+    pub orders: Vec<Option<(f64, bool)>>,
     /// The cheapest setting within the tolerance.
     pub recommended: Option<usize>,
 }
@@ -62,6 +64,8 @@ pub fn summarise(spec: &SweepSpec, settings: usize, runs: &[RunRecord]) -> Repor
         let mine: Vec<&RunRecord> = runs.iter().filter(|r| r.setting == s).collect();
         let Some(first) = mine.first() else { continue };
         let ok: Vec<&&RunRecord> = mine.iter().filter(|r| r.status == "ok").collect();
+        // Wall time and step of the runs that stepped (a refused one has neither).
+        let stepped: Vec<&&RunRecord> = mine.iter().filter(|r| r.steps > 0 && r.dt.is_finite()).collect();
         let values = (0..n_obs)
             .map(|k| {
                 let v: Vec<f64> = ok.iter().filter_map(|r| r.observables[k]).collect();
@@ -71,10 +75,10 @@ pub fn summarise(spec: &SweepSpec, settings: usize, runs: &[RunRecord]) -> Repor
         summaries.push(SettingSummary {
             setting: s,
             label: first.label.clone(),
-            dt: first.dt,
+            dt: stepped.first().map_or(f64::NAN, |r| r.dt),
             ok_runs: ok.len(),
             runs: mine.len(),
-            wall: mine.iter().map(|r| r.wall).sum::<f64>() / mine.len() as f64,
+            wall: if stepped.is_empty() { f64::NAN } else { stepped.iter().map(|r| r.wall).sum::<f64>() / stepped.len() as f64 },
             values,
             errors: vec![None; n_obs],
             stopped: mine.iter().find(|r| r.status != "ok").map(|r| r.status.clone()),
@@ -88,7 +92,7 @@ pub fn summarise(spec: &SweepSpec, settings: usize, runs: &[RunRecord]) -> Repor
         s.errors = (0..n_obs)
             .map(|k| match (s.values[k], references[k]) {
                 (Some((mean, _)), Some(r)) if r != 0.0 => Some((mean - r).abs() / r.abs()),
-                (Some((mean, _)), Some(_)) => Some(mean.abs()),
+                // A zero reference has no relative error (given references are never zero).
                 _ => None,
             })
             .collect();
@@ -102,21 +106,27 @@ pub fn summarise(spec: &SweepSpec, settings: usize, runs: &[RunRecord]) -> Repor
                 return None;
             }
             let own = spec.observables[k].reference.is_none();
-            let pts: Vec<(f64, f64)> =
-                summaries.iter().filter(|s| !(own && s.setting == spec.reference_setting)).filter_map(|s| Some((s.dt, s.errors[k]?))).collect();
-            order_of_convergence(&pts)
+            let mut pts: Vec<(f64, f64)> = summaries
+                .iter()
+                .filter(|s| !(own && s.setting == spec.reference_setting) && s.dt.is_finite())
+                .filter_map(|s| Some((s.dt, s.errors[k]?)))
+                .collect();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let monotone = pts.windows(2).all(|w| w[1].1 >= w[0].1);
+            order_of_convergence(&pts).map(|p| (p, monotone))
         })
         .collect();
     let recommended = summaries
         .iter()
-        .filter(|s| s.within(spec.tolerance))
+        .filter(|s| s.within(spec.tolerance) && s.wall.is_finite())
         .min_by(|a, b| a.wall.total_cmp(&b.wall))
         .map(|s| s.setting);
     Report { settings: summaries, references, orders, recommended }
 }
 
+/// A relative error in percent: `0.045 %`, `2.8e-3 %`.
 fn pct(e: f64) -> String {
-    if e < 1e-4 { format!("{e:.1e}") } else { format!("{:.3} %", 100.0 * e) }
+    if e < 1e-4 { format!("{:.1e} %", 100.0 * e) } else { format!("{:.3} %", 100.0 * e) }
 }
 
 /// `sweep.md`: the table per setting, the orders of convergence and the recommendation.
@@ -144,7 +154,10 @@ pub fn markdown(spec: &SweepSpec, report: &Report, command: &str) -> String {
     }
     let _ = writeln!(md, "---|");
     for s in &report.settings {
-        let speedup = wall_ref.map_or("–".to_owned(), |w| format!("{:.2}×", w / s.wall));
+        let speedup = match wall_ref {
+            Some(w) if w.is_finite() && s.wall.is_finite() && s.wall > 0.0 => format!("{:.2}×", w / s.wall),
+            _ => "–".to_owned(),
+        };
         let _ = write!(md, "| {}: {} | {:.3e} | {:.3e} | {speedup} |", s.setting, s.label, s.dt, s.wall);
         for k in 0..spec.observables.len() {
             let v = match s.values[k] {
@@ -165,8 +178,14 @@ pub fn markdown(spec: &SweepSpec, report: &Report, command: &str) -> String {
     if report.orders.iter().any(Option::is_some) {
         let _ = writeln!(md, "\nObserved order of convergence in dt (least-squares slope of log error against log dt):\n");
         for (o, p) in spec.observables.iter().zip(&report.orders) {
-            if let Some(p) = p {
-                let _ = writeln!(md, "- {}: {p:.2}", o.name);
+            match p {
+                Some((p, true)) => {
+                    let _ = writeln!(md, "- {}: {p:.2}", o.name);
+                }
+                Some((p, false)) => {
+                    let _ = writeln!(md, "- {}: {p:.2} (the error does not grow steadily with dt: a fitted slope, not an asymptotic order)", o.name);
+                }
+                None => {}
             }
         }
     }
