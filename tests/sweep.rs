@@ -223,3 +223,25 @@ fn a_softer_material_lowers_the_peak_force_as_hertz_says_and_the_skin_changes_no
     assert!(stderr.contains("knobs.ron:2:") && stderr.contains("no material \"steel\""), "{stderr}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn with_the_liggghts_sliding_spring_the_rebound_spin_converges_at_first_order() {
+    // Chung & Ooi test 4 at 10° (micro-slip, e = 0.98): with solver.sliding_spring:
+    // CapLessDashpot the spring + dashpot equal the cap while sliding, and the spin the
+    // sphere leaves with converges steadily (the default law's is 1.4 % off at 1 % of the
+    // Rayleigh step and not monotone: docs/error_vs_runtime.md §2).
+    let dir = out_dir("sliding");
+    let (code, stderr) = flexdem(&["sweep", &repo("sweeps/chung_ooi_4_cap_less_dashpot_dt.ron"), "--out", dir.to_str().unwrap(), "--threads", "1"]);
+    assert_eq!(code, 0, "{stderr}");
+    let runs = runs(&dir, &["spin_energy_after", "kinetic_after", "peak_normal_force"]);
+    let reference = runs[0].observables[0].unwrap();
+    let err: Vec<(f64, f64)> = runs[1..].iter().map(|r| (r.dt, (r.observables[0].unwrap() - reference).abs() / reference)).collect();
+    for w in err.windows(2) {
+        assert!(w[1].1 > w[0].1, "the spin's error grows with dt: {:.2e} at {:.2e} s, {:.2e} at {:.2e} s", w[0].1, w[0].0, w[1].1, w[1].0);
+    }
+    let at_1_percent = err[2].1;
+    assert!(at_1_percent < 1e-3, "at 1 % of the Rayleigh step the spin is within 0.1 %: {at_1_percent:.2e}");
+    let order = order_of_convergence(&err).unwrap();
+    assert!((1.0..2.2).contains(&order), "observed order {order:.2}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

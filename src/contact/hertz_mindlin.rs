@@ -41,18 +41,36 @@ pub enum NormalForceClip {
     Clipped,
 }
 
+/// What the tangential spring holds while the contact slides.
+///
+/// `Cap` (the default, as flexdem always did): the spring alone is reset to the Coulomb cap
+/// μ F_n, in the direction of the capped total force (spring + dashpot). `CapLessDashpot`
+/// (LIGGGHTS' tangential history): the spring is reset so that spring + dashpot equal the
+/// cap. With dashpots the first converges to a different limit, and slowly: sweeps of Chung
+/// & Ooi test 4 in the micro-slip range (docs/error_vs_runtime.md §2) give the rebound spin
+/// 1.4 % off at 1 % of the Rayleigh step with `Cap`, 0.056 % with `CapLessDashpot`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+pub enum SlidingSpring {
+    /// The spring alone equals the cap.
+    #[default]
+    Cap,
+    /// Spring plus tangential dashpot equal the cap.
+    CapLessDashpot,
+}
+
 /// Evaluates Hertz-Mindlin for one contact and updates the tangential history `shear`
 /// (the accumulated tangential displacement δ_t of j relative to i, m).
 ///
 /// Normal: F_n = 4/3 E* √R* δ^{3/2} with damping −2√(5/6) β √(S_n m*) v_n, S_n = 2E*√(R*δ).
 /// Tangential: F_t = −S_t δ_t, S_t = 8G*√(R*δ), damping −2√(5/6) β √(S_t m*) v_t,
-/// capped at μ_s F_n; while sliding δ_t is rescaled so that the spring alone equals the cap.
+/// capped at μ_s F_n; while sliding δ_t is reset as `sliding` says.
 /// `shear` is first rotated into the current tangent plane (magnitude kept).
 #[inline]
 pub fn hertz_mindlin(
     c: &PairCoefficients,
     p: &ContactPoint,
     clip: NormalForceClip,
+    sliding: SlidingSpring,
     shear: &mut DVec3,
     dt: f64,
 ) -> ContactForce {
@@ -79,14 +97,19 @@ pub fn hertz_mindlin(
     }
     *shear += v_t * dt;
     // Force on i from the tangential spring and dashpot (j drags i along).
-    let mut f_t = s_t * *shear + c.damping_factor * (s_t * p.m_star).sqrt() * v_t;
+    let damping_t = c.damping_factor * (s_t * p.m_star).sqrt() * v_t;
+    let mut f_t = s_t * *shear + damping_t;
     let cap = c.friction * f_n.max(0.0);
     let f_t_len2 = f_t.length_squared();
     if f_t_len2 > cap * cap {
         if f_t_len2 > 0.0 {
             f_t *= cap / f_t_len2.sqrt();
         }
-        *shear = if s_t > 0.0 { f_t / s_t } else { DVec3::ZERO };
+        let spring = match sliding {
+            SlidingSpring::Cap => f_t,
+            SlidingSpring::CapLessDashpot => f_t - damping_t,
+        };
+        *shear = if s_t > 0.0 { spring / s_t } else { DVec3::ZERO };
     }
 
     ContactForce { force_on_i: f_t - f_n * n, normal: f_n }
@@ -161,7 +184,7 @@ mod tests {
         let c = coeffs(0.5, 1.0);
         let p = ContactPoint { n: DVec3::Z, delta_n: 1e-4, r_star: 0.05, m_star: 1.0, v_rel: DVec3::ZERO };
         let mut shear = DVec3::ZERO;
-        let f = hertz_mindlin(&c, &p, NormalForceClip::Unclipped, &mut shear, 1e-6);
+        let f = hertz_mindlin(&c, &p, NormalForceClip::Unclipped, SlidingSpring::Cap, &mut shear, 1e-6);
         let expected = 4.0 / 3.0 * c.e_star * 0.05f64.sqrt() * 1e-4f64.powf(1.5);
         assert!((f.normal - expected).abs() < 1e-9 * expected);
         assert!((f.force_on_i + expected * DVec3::Z).length() < 1e-9 * expected, "pushes i away from j");
@@ -172,7 +195,7 @@ mod tests {
         let c = coeffs(0.3, 1.0);
         let p = ContactPoint { n: DVec3::Z, delta_n: 1e-4, r_star: 0.05, m_star: 1.0, v_rel: DVec3::new(1.0, 0.0, 0.0) };
         let mut shear = DVec3::new(1.0, 0.0, 0.0); // far beyond the slip limit
-        let f = hertz_mindlin(&c, &p, NormalForceClip::Unclipped, &mut shear, 1e-6);
+        let f = hertz_mindlin(&c, &p, NormalForceClip::Unclipped, SlidingSpring::Cap, &mut shear, 1e-6);
         let ft = f.force_on_i - f.force_on_i.dot(DVec3::Z) * DVec3::Z;
         assert!((ft.length() - 0.3 * f.normal).abs() < 1e-9 * f.normal);
         assert!(ft.x > 0.0, "j sliding +x drags i along +x");
@@ -186,7 +209,7 @@ mod tests {
         let n = DVec3::new(0.0, 0.6, 0.8);
         let p = ContactPoint { n, delta_n: 1e-4, r_star: 0.05, m_star: 1.0, v_rel: DVec3::ZERO };
         let mut shear = DVec3::new(0.0, 1e-6, 0.0);
-        hertz_mindlin(&c, &p, NormalForceClip::Unclipped, &mut shear, 1e-6);
+        hertz_mindlin(&c, &p, NormalForceClip::Unclipped, SlidingSpring::Cap, &mut shear, 1e-6);
         assert!(shear.dot(n).abs() < 1e-18);
         assert!((shear.length() - 1e-6).abs() < 1e-18);
     }

@@ -91,6 +91,10 @@ pub struct Solver {
     /// Normal force clipping (default: unclipped, as EDEM).
     #[serde(default)]
     pub normal_force: NormalForceClip,
+    /// What the tangential spring holds while a contact slides: `Cap` (default) or
+    /// `CapLessDashpot` (LIGGGHTS; converges faster with dashpots, docs/error_vs_runtime.md).
+    #[serde(default)]
+    pub sliding_spring: crate::contact::SlidingSpring,
     /// Largest number of particles the scene may create (checked before anything is
     /// allocated; default 10 million: about 15 GiB).
     #[serde(default = "default_max_particles")]

@@ -52,7 +52,7 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
     let index = Index { materials, interactions, groups: spawned.groups.clone(), walls: wall_names, particles: spawned.summary };
     let out_dir = Path::new("runs").join(&s.name);
 
-    let contact = ContactConfig::new(s.solver.normal_force, &index.interactions);
+    let contact = ContactConfig::new(s.solver.normal_force, s.solver.sliding_spring, &index.interactions);
     let skin = broad_phase::skin(s.solver.skin, &index.particles);
     let penetration = PenetrationLimits { warning: s.solver.wall_penetration_warning, stop: s.solver.max_wall_penetration };
     let particles: Vec<_> = spawned.batches.iter().flat_map(|b| &b.particles).collect();

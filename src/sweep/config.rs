@@ -14,6 +14,7 @@
 //! ```
 
 use super::observe::Measure;
+use crate::contact::SlidingSpring;
 use crate::scenario::TimeStep;
 use crate::world::checked::positive;
 use serde::Deserialize;
@@ -63,6 +64,9 @@ pub enum Knob {
     },
     /// The neighbour-list skin, m (`solver.skin`): speed only, the results must not move.
     Skin(Vec<f64>),
+    /// The contact law's variant: what the tangential spring holds while sliding
+    /// (`solver.sliding_spring`: `Cap` or `CapLessDashpot`).
+    SlidingSpring(Vec<SlidingSpring>),
 }
 
 impl Knob {
@@ -72,6 +76,7 @@ impl Knob {
             Knob::Dt(v) => v.len(),
             Knob::ShearModulusScale { values, .. } => values.len(),
             Knob::Skin(v) => v.len(),
+            Knob::SlidingSpring(v) => v.len(),
         }
     }
 
@@ -86,6 +91,7 @@ impl Knob {
             Knob::Dt(_) => "dt",
             Knob::ShearModulusScale { .. } => "shear_modulus_scale",
             Knob::Skin(_) => "skin",
+            Knob::SlidingSpring(_) => "sliding_spring",
         }
     }
 
@@ -98,6 +104,7 @@ impl Knob {
             },
             Knob::ShearModulusScale { values, .. } => format!("{}", values[k]),
             Knob::Skin(v) => format!("{}", v[k]),
+            Knob::SlidingSpring(v) => format!("{:?}", v[k]),
         }
     }
 }
