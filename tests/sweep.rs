@@ -54,22 +54,27 @@ fn the_peak_force_of_chung_ooi_1_converges_at_second_order_in_dt() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Writes a sweep file `<name>.ron` in `dir` on Chung & Ooi test 1 with these fields
+/// (knobs, observables, …) after its name and scenario.
+fn sweep_file(dir: &Path, name: &str, fields: &str) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let file = dir.join(format!("{name}.ron"));
+    let scenario = repo("scenarios/verification/chung_ooi_1.ron");
+    std::fs::write(&file, format!("(name: \"{name}\", scenario: \"{scenario}\",\n{fields})")).unwrap();
+    file
+}
+
 /// The shipped sweep with three settings (0.04, 0.08, 0.16 of the Rayleigh step).
 fn small_sweep(dir: &Path, extra: &str) -> PathBuf {
-    std::fs::create_dir_all(dir).unwrap();
-    let file = dir.join("small.ron");
-    std::fs::write(
-        &file,
-        format!(
-            "(name: \"small\", scenario: \"{}\",
-              knobs: [Dt([RayleighFraction(0.04), RayleighFraction(0.08), RayleighFraction(0.16)])],
-              observables: [(name: \"peak_force\", column: \"contact_normal_force_N\", measure: Max)],
-              {extra})",
-            repo("scenarios/verification/chung_ooi_1.ron")
+    sweep_file(
+        dir,
+        "small",
+        &format!(
+            "knobs: [Dt([RayleighFraction(0.04), RayleighFraction(0.08), RayleighFraction(0.16)])],
+             observables: [(name: \"peak_force\", column: \"contact_normal_force_N\", measure: Max)],
+             {extra}"
         ),
     )
-    .unwrap();
-    file
 }
 
 #[test]
@@ -142,18 +147,12 @@ fn ensemble_members_are_perturbed_copies_and_their_spread_is_reported() {
 #[test]
 fn a_setting_above_the_stability_bound_is_recorded_as_refused() {
     let dir = out_dir("refused");
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("refused.ron");
-    std::fs::write(
-        &file,
-        format!(
-            "(name: \"refused\", scenario: \"{}\",
-              knobs: [Dt([RayleighFraction(0.05), Fixed(1e-3)])],
-              observables: [(name: \"peak_force\", column: \"contact_normal_force_N\", measure: Max)])",
-            repo("scenarios/verification/chung_ooi_1.ron")
-        ),
-    )
-    .unwrap();
+    let file = sweep_file(
+        &dir,
+        "refused",
+        "knobs: [Dt([RayleighFraction(0.05), Fixed(1e-3)])],
+         observables: [(name: \"peak_force\", column: \"contact_normal_force_N\", measure: Max)]",
+    );
     let out = dir.join("out");
     let (code, stderr) = flexdem(&["sweep", file.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert_eq!(code, 3, "a refused setting is reported by the exit code: {stderr}");
@@ -191,18 +190,12 @@ fn a_softer_material_lowers_the_peak_force_as_hertz_says_and_the_skin_changes_no
     // F_max ∝ E*^(2/5) at a given impact speed (m* and R* fixed): a shear-modulus scale of
     // 0.1 (E scales with G at the same ν) gives 0.1^0.4 = 0.398 of the force.
     let dir = out_dir("knobs");
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("knobs.ron");
-    std::fs::write(
-        &file,
-        format!(
-            "(name: \"knobs\", scenario: \"{}\",
-              knobs: [ShearModulusScale(materials: [\"glass\"], values: [1.0, 0.1]), Skin([0.001, 0.004]), Dt([RayleighFraction(0.02)])],
-              observables: [(name: \"peak_force\", column: \"contact_normal_force_N\", measure: Max)])",
-            repo("scenarios/verification/chung_ooi_1.ron")
-        ),
-    )
-    .unwrap();
+    let file = sweep_file(
+        &dir,
+        "knobs",
+        "knobs: [ShearModulusScale(materials: [\"glass\"], values: [1.0, 0.1]), Skin([0.001, 0.004]), Dt([RayleighFraction(0.02)])],
+         observables: [(name: \"peak_force\", column: \"contact_normal_force_N\", measure: Max)]",
+    );
     let out = dir.join("out");
     let (code, stderr) = flexdem(&["sweep", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--threads", "1"]);
     assert_eq!(code, 0, "{stderr}");

@@ -24,14 +24,9 @@ pub fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitC
     let runs = sweep.runs();
     // The first setting the scenario accepts stands for the base scenario: it must write
     // every observable's column, or nothing runs. If it accepts none, its first refusal says why.
-    let first = match runs.iter().map(|&r| sweep.scene(r)).find(|s| s.is_ok()).unwrap_or_else(|| sweep.scene(runs[0])) {
-        Ok(scene) => match sweep.check_columns(&scene) {
-            Ok(()) => scene,
-            Err(e) => {
-                eprintln!("{e}");
-                return ExitCode::from(2);
-            }
-        },
+    let first = runs.iter().map(|&r| sweep.scene(r)).find(Result::is_ok).unwrap_or_else(|| sweep.scene(runs[0]));
+    let first = match first.and_then(|scene| sweep.check_columns(&scene).map(|()| scene)) {
+        Ok(scene) => scene,
         Err(e) => {
             eprintln!("{e}");
             return ExitCode::from(2);
