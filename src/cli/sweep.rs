@@ -24,7 +24,11 @@ pub fn sweep(path: &Path, out: Option<PathBuf>, threads: Option<usize>) -> ExitC
     let runs = sweep.runs();
     // The first setting the scenario accepts stands for the base scenario: it must write
     // every observable's column, or nothing runs. If it accepts none, its first refusal says why.
-    let first = runs.iter().map(|&r| sweep.scene(r)).find(Result::is_ok).unwrap_or_else(|| sweep.scene(runs[0]));
+    let first = runs.iter().map(|&r| sweep.scene(r)).find(Result::is_ok).unwrap_or_else(|| {
+        // The scenario's caret shows its own value, not the one the sweep put there: say which.
+        eprintln!("error: the scenario refuses every setting of the sweep; setting 0 ({}) gives:", sweep.label(0));
+        sweep.scene(runs[0])
+    });
     let first = match first.and_then(|scene| sweep.check_columns(&scene).map(|()| scene)) {
         Ok(scene) => scene,
         Err(e) => {
