@@ -173,6 +173,25 @@ fn approach_window_measures_layer_depth_and_speed() {
     assert!((depth - 0.3).abs() < 1e-12, "depth {depth}");
 }
 
+/// The same at the study's radius (R = 0.1 m): a layer exactly 1.0 m deep filling a
+/// 1 m × 10 m window reads 1.0 m. The columns must tile the window (5 × 50 of 0.2 m): a
+/// mean diameter computed in floating point lands just below 0.2 m, and counting columns
+/// with `ceil` of that made 6 × 51 of them, of which 56 were empty (depth 0.817 m).
+#[test]
+fn approach_depth_at_the_study_radius_counts_the_columns_that_tile_the_window() {
+    let (sim, _) = run(
+        "approach_r01",
+        &format!(
+            "(name: \"approach_r01\", solver: (dt: RayleighFraction(0.2), duration: 0.001), {ROCK},
+              generators: [(name: \"layer\", material: \"rock\",
+                            layout: Lattice(radius: 0.1, origin: (0.1, 0.1, 0.1), spacing: (0.2, 0.2, 0.2), count: (5, 50, 5)))],
+              outputs: [Csv(file: \"a.csv\", interval: 0.001, series: [Approach(group: \"layer\", min: (0, 0, 0), max: (1, 10, 2))])])"
+        ),
+    );
+    let (_, depth) = *series(&sim, "layer_approach_depth_m").last().unwrap();
+    assert!((depth - 1.0).abs() < 1e-9, "depth {depth}");
+}
+
 /// `flexdem plot` draws one column of several runs on the same axes; a missing column is a
 /// clear error (exit 2), not a panic.
 #[test]

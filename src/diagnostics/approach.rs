@@ -11,7 +11,7 @@ use rustc_hash::FxHashMap;
 /// Mean speed and layer depth of a group inside an axis-aligned box.
 ///
 /// The depth is the surface height averaged over the box's plan area: the plan is cut into
-/// square columns one mean diameter wide, each column's surface is its highest particle
+/// columns about one mean diameter wide (as many as tile the box exactly), each column's surface is its highest particle
 /// top above the box's floor (`min.z`), and empty columns count as zero depth. It is the
 /// flow depth a gauge would see, robust to one particle saltating above the flow.
 pub struct Approach {
@@ -42,14 +42,23 @@ impl Diagnostic for Approach {
             return vec![f64::NAN, 0.0];
         }
         let speed = inside.iter().map(|p| p.1).sum::<f64>() / inside.len() as f64;
-        let cell = 2.0 * inside.iter().map(|p| p.2).sum::<f64>() / inside.len() as f64;
-        let mut tops: FxHashMap<(i64, i64), f64> = FxHashMap::default();
+        let diameter = 2.0 * inside.iter().map(|p| p.2).sum::<f64>() / inside.len() as f64;
+        let (nx, ny) = (columns_along(self.max.x - self.min.x, diameter), columns_along(self.max.y - self.min.y, diameter));
+        let (wx, wy) = ((self.max.x - self.min.x) / nx as f64, (self.max.y - self.min.y) / ny as f64);
+        let mut tops: FxHashMap<(usize, usize), f64> = FxHashMap::default();
         for (x, _, r) in &inside {
-            let key = (((x.x - self.min.x) / cell).floor() as i64, ((x.y - self.min.y) / cell).floor() as i64);
+            let key = ((((x.x - self.min.x) / wx) as usize).min(nx - 1), (((x.y - self.min.y) / wy) as usize).min(ny - 1));
             let top = tops.entry(key).or_insert(0.0);
             *top = top.max(x.z + r - self.min.z);
         }
-        let columns = ((self.max.x - self.min.x) / cell).ceil() * ((self.max.y - self.min.y) / cell).ceil();
+        let columns = (nx * ny) as f64;
         vec![speed, tops.values().sum::<f64>() / columns]
     }
+}
+
+/// Columns across a side of the window: the whole number nearest to side / diameter, so that
+/// the columns tile the window exactly (a mean diameter a rounding error below the true one
+/// must not add a row of empty columns).
+fn columns_along(side: f64, diameter: f64) -> usize {
+    ((side / diameter).round() as usize).max(1)
 }
