@@ -21,6 +21,7 @@ fn configuration(outputs: &str) -> Scene {
             SeriesSpec::DeadZone { group: debris(), min: glam::DVec3::new(8.0, 0.0, 0.0), max: glam::DVec3::new(12.0, 4.3, 5.0), rest_speed: 0.1 },
             SeriesSpec::Force { name: "end".to_owned(), group: debris(), on: vec!["end".to_owned()], normal: glam::DVec3::X, area_cell: Some(0.2) },
         ],
+        means: vec![],
     };
     let rrd = OutputSpec::Rrd { file: "run.rrd".to_owned(), interval: 0.01, max_speed: None, max_tension: None };
     let outputs_of = match outputs {

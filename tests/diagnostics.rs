@@ -192,6 +192,55 @@ fn approach_depth_at_the_study_radius_counts_the_columns_that_tile_the_window() 
     assert!((depth - 1.0).abs() < 1e-9, "depth {depth}");
 }
 
+/// Time means come from every step, not from the samples: a sphere falling from rest has
+/// v = g n Δt after n steps (velocity Verlet is exact under constant gravity), so the mean
+/// of E = ½ m v² over the steps of a window is a sum known in closed form; the sampled
+/// value at the row's step is not it.
+#[test]
+fn time_means_average_every_step_of_their_window() {
+    let (sim, _) = run(
+        "means",
+        &format!(
+            "(name: \"means\", solver: (dt: Fixed(1e-4), duration: 0.01, gravity: (0, 0, -10)), {ROCK},
+              generators: [(name: \"ball\", material: \"rock\", layout: List([(position: (0, 0, 0), radius: 0.05)]))],
+              outputs: [Csv(file: \"m.csv\", interval: 0.001,
+                            means: [(column: \"kinetic_translational_J\", windows: [0.001, 0.005])])])"
+        ),
+    );
+    let mass = 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.05f64.powi(3);
+    let energy = |n: u64| 0.5 * mass * (10.0 * 1e-4 * n as f64).powi(2);
+    let mean = |steps: std::ops::RangeInclusive<u64>| steps.clone().map(energy).sum::<f64>() / steps.count() as f64;
+    let sampled = series(&sim, "kinetic_translational_J");
+    let m10 = series(&sim, "kinetic_translational_mean_1ms_J");
+    let m50 = series(&sim, "kinetic_translational_mean_5ms_J");
+    assert_eq!((m10.len(), m50.len()), (11, 11));
+    assert_eq!(m10[0].1, 0.0, "at t = 0 the mean is the one value there is");
+    for k in 1..=10u64 {
+        let row = k as usize;
+        let expected10 = mean(10 * k - 9..=10 * k);
+        assert!((m10[row].1 / expected10 - 1.0).abs() < 1e-12, "row {k}: 1 ms mean {} against {expected10}", m10[row].1);
+        assert!((sampled[row].1 / energy(10 * k) - 1.0).abs() < 1e-12);
+        assert!(sampled[row].1 > 1.05 * m10[row].1, "the sample is the window's end, above its mean");
+        if k >= 5 {
+            let expected50 = mean(10 * k - 49..=10 * k);
+            assert!((m50[row].1 / expected50 - 1.0).abs() < 1e-12, "row {k}: 5 ms mean {} against {expected50}", m50[row].1);
+        }
+    }
+}
+
+/// A window that is not a whole number of sampling intervals is refused at the field.
+#[test]
+fn a_mean_window_off_the_sampling_grid_is_refused_with_its_place() {
+    let ron = format!(
+        "(name: \"means\", solver: (dt: Fixed(1e-4), duration: 0.1), {ROCK},
+  generators: [(name: \"ball\", material: \"rock\", layout: List([(position: (0, 0, 0), radius: 0.05)]))],
+  outputs: [Csv(file: \"m.csv\", interval: 0.01,
+    means: [(column: \"kinetic_translational_J\", windows: [0.01, 0.015])])])"
+    );
+    let err = flexdem::Scene::from_str("means.ron", &ron, std::path::Path::new(".")).unwrap_err().to_string();
+    assert!(err.contains("means.ron:5:") && err.contains("0.015 s is not a whole number of sampling intervals"), "{err}");
+}
+
 /// `flexdem plot` draws one column of several runs on the same axes; a missing column is a
 /// clear error (exit 2), not a panic.
 #[test]

@@ -3,6 +3,7 @@
 use crate::world::checked::{finite, finite_opt, positive, positive_opt};
 use glam::DVec3;
 use serde::Deserialize;
+pub use super::means::MeanSpec;
 
 /// Outputs of a run.
 #[derive(Clone, Debug, Deserialize)]
@@ -23,6 +24,11 @@ pub enum OutputSpec {
         /// Diagnostics, each adding its columns (and a system) to the series.
         #[serde(default)]
         series: Vec<SeriesSpec>,
+        /// Time means of columns, from every step: `(column: "barrier_normal_force_N",
+        /// windows: [0.01, 0.05])` adds `barrier_normal_force_mean_10ms_N` and `…_mean_50ms_N`,
+        /// each row the mean over the window that ends there.
+        #[serde(default)]
+        means: Vec<MeanSpec>,
     },
     /// One PNG plot per series column (needs a `Csv` output), written at the end of the run.
     Plots {

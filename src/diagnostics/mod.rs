@@ -12,6 +12,7 @@ pub mod approach;
 pub mod dead_zone;
 pub mod front;
 pub mod ledger;
+pub mod means;
 pub mod resolve;
 pub mod series;
 pub mod structure_force;
@@ -247,6 +248,15 @@ fn sample_due(clock: Res<Clock>, table: Res<SeriesTable>, sampling: Option<Res<S
     }
 }
 
+/// Every step, and in the sampling passes (t = 0, the end of a run).
+fn every_step(clock: Res<Clock>, table: Res<SeriesTable>, sampling: Option<Res<SamplingOnly>>) -> bool {
+    sampling.is_none() || sample_due(clock, table, sampling)
+}
+
+fn close_means(mut table: ResMut<SeriesTable>, mut means: ResMut<means::TimeMeans>) {
+    means.close_interval(&mut table.current);
+}
+
 fn commit_row(clock: Res<Clock>, mut table: ResMut<SeriesTable>, mut failure: ResMut<WriteFailure>) {
     table.current[0] = clock.time;
     if let Err(e) = table.commit(clock.step) {
@@ -260,6 +270,7 @@ pub struct DiagnosticsPlugin {
     interval: f64,
     span: Option<(String, String)>,
     series: Vec<SeriesSpec>,
+    means: Vec<means::MeanSpec>,
     plot_dir: Option<PathBuf>,
     bonds: bool,
 }
@@ -268,15 +279,15 @@ impl DiagnosticsPlugin {
     /// On when the outputs have a `Csv` (its paths are inside the output folder); `bonds`
     /// adds the bond columns to the global series.
     pub fn resolve(outputs: &[OutputSpec], bonds: bool) -> Option<Self> {
-        let (file, interval, span, series) = outputs.iter().find_map(|o| match o {
-            OutputSpec::Csv { file, interval, span, series } => Some((file, *interval, span, series)),
+        let (file, interval, span, series, means) = outputs.iter().find_map(|o| match o {
+            OutputSpec::Csv { file, interval, span, series, means } => Some((file, *interval, span, series, means)),
             _ => None,
         })?;
         let plot_dir = outputs.iter().find_map(|o| match o {
             OutputSpec::Plots { dir } => Some(PathBuf::from(dir)),
             _ => None,
         });
-        Some(DiagnosticsPlugin { file: PathBuf::from(file), interval, span: span.clone(), series: series.clone(), plot_dir, bonds })
+        Some(DiagnosticsPlugin { file: PathBuf::from(file), interval, span: span.clone(), series: series.clone(), means: means.clone(), plot_dir, bonds })
     }
 
     /// The energy ledger is among the series.
@@ -311,13 +322,19 @@ impl Plugin for DiagnosticsPlugin {
         diagnostics.extend(ctx.plugins.iter().flat_map(|p| p.series()));
         let mut table = SeriesTable::new(ctx.out_dir.join(&self.file), (self.interval / ctx.dt).round() as u64);
         table.plot_dir = self.plot_dir.as_ref().map(|dir| ctx.out_dir.join(dir));
-        let count = diagnostics.len();
-        for (slot, mut d) in diagnostics.into_iter().enumerate() {
+        let mut placed = Vec::new();
+        for d in diagnostics {
             let columns = d.columns();
             if let Some(twice) = columns.iter().find(|c| table.column(&c.header()).is_some()) {
                 return Err(format!("two diagnostics write the series \"{}\": each group or name may appear once per kind", twice.header()));
             }
-            let first = table.add_columns(columns);
+            let count = columns.len();
+            placed.push((table.add_columns(columns), count, d));
+        }
+        let means = means::TimeMeans::new(&self.means, &mut table, self.interval)?;
+        let sources: Vec<usize> = means.sources().collect();
+        let count = placed.len();
+        for (slot, (first, len, mut d)) in placed.into_iter().enumerate() {
             let name = format!("diagnostics::{}", d.name());
             let system = IntoSystem::into_system(move |world: &mut World| {
                 let values = d.sample(world);
@@ -328,10 +345,20 @@ impl Plugin for DiagnosticsPlugin {
             if slot > 0 {
                 schedule.configure_sets(SeriesSlot(slot).after(SeriesSlot(slot - 1)));
             }
-            schedule.add_systems(system.run_if(sample_due).in_set(SeriesSlot(slot)));
+            // A column that is averaged is measured at every step.
+            if sources.iter().any(|c| (first..first + len).contains(c)) {
+                schedule.add_systems(system.run_if(every_step).in_set(SeriesSlot(slot)));
+            } else {
+                schedule.add_systems(system.run_if(sample_due).in_set(SeriesSlot(slot)));
+            }
         }
         schedule.configure_sets(SeriesSlot(count).in_set(DiagnosticsSystems::Series).after(SeriesSlot(count - 1)));
-        schedule.add_systems(commit_row.run_if(sample_due).in_set(SeriesSlot(count)));
+        if sources.is_empty() {
+            schedule.add_systems(commit_row.run_if(sample_due).in_set(SeriesSlot(count)));
+        } else {
+            schedule.add_systems((means::accumulate_means, close_means.run_if(sample_due), commit_row.run_if(sample_due)).chain().in_set(SeriesSlot(count)));
+            world.insert_resource(means);
+        }
         world.insert_resource(table);
         Ok(())
     }

@@ -105,7 +105,16 @@ fn check_outputs(outputs: &[OutputSpec], src: &Source) -> Result<(), ScenarioErr
             return Err(src.error_in(&at, format!("the {kind} output would write to {path:?}, which the {other} output writes too")));
         }
         // The summary is written beside the CSV.
-        if let OutputSpec::Csv { file, series, .. } = output {
+        if let OutputSpec::Csv { file, series, interval, means, .. } = output {
+            for (m, mean) in means.iter().enumerate() {
+                for (w, window) in mean.windows.iter().enumerate() {
+                    if window.intervals(*interval).is_none() {
+                        return Err(src
+                            .error_in(&[At::Field("outputs"), At::Item(o), At::Field("means"), At::Item(m), At::Field("windows"), At::Item(w)], format!("a mean over {} s is not a whole number of sampling intervals ({interval} s)", window.0))
+                            .with_hint("give windows that are multiples of the Csv's interval"));
+                    }
+                }
+            }
             let summary = Path::new(file).with_extension("summary.ron");
             if let Some((other, _)) = paths.iter().find(|(_, p)| clean(p) == summary) {
                 return Err(src.error_in(&at, format!("the Csv's summary {} is the {other} output's path", summary.display())));
