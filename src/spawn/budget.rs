@@ -67,7 +67,7 @@ mod tests {
 
     #[test]
     fn planned_counts_match_the_generators_and_never_wrap() {
-        let lattice = Layout::Lattice { radius: 1.0, origin: DVec3::ZERO, spacing: DVec3::ONE, count: (4_000_000, 4_000_000, 4_000_000) };
+        let lattice = Layout::Lattice { radius: 1.0, origin: DVec3::ZERO, spacing: DVec3::ONE, count: (4_000_000, 4_000_000, 4_000_000), axes: None };
         assert_eq!(planned_particles(&lattice), u64::MAX, "4e6³ does not fit in 64 bits: saturates");
         let points = vec![DVec3::ZERO, DVec3::new(1.0, 0.0, 0.0), DVec3::new(1.0, 0.5, 0.0)];
         let (placed, _) = super::super::generators::cable(&points, 0.01, 0.02);

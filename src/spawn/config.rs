@@ -1,6 +1,6 @@
 //! The `generators` section: what particles to make, where, when, and how they move.
 
-use crate::world::checked::{finite, finite_list, finite_pair, non_negative, positive, positive_opt};
+use crate::world::checked::{axes_opt, finite, finite_list, finite_pair, non_negative, positive, positive_opt};
 use glam::DVec3;
 use serde::Deserialize;
 
@@ -34,7 +34,8 @@ pub struct GeneratorSpec {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub enum Layout {
-    /// A simple cubic block: centres at origin + (i sx, j sy, k sz).
+    /// A simple cubic block: centres at origin + i sx a + j sy b + k sz c, the axes a, b, c
+    /// x, y, z by default.
     Lattice {
         /// Sphere radius, m.
         #[serde(deserialize_with = "positive")]
@@ -47,6 +48,11 @@ pub enum Layout {
         spacing: DVec3,
         /// Number of spheres along x, y, z.
         count: (u32, u32, u32),
+        /// Directions of the rows along i and j, e.g. `((0.766, 0, -0.643), (0, 1, 0))` for
+        /// rows down a 40° slope and across it (default x and y). The second is made
+        /// perpendicular to the first; the third row direction is their cross product.
+        #[serde(default, deserialize_with = "axes_opt")]
+        axes: Option<(DVec3, DVec3)>,
     },
     /// Random non-overlapping spheres in a box (random sequential addition).
     RandomBox {

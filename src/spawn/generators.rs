@@ -24,12 +24,16 @@ impl Placed {
 }
 
 /// Simple cubic lattice, x fastest.
-pub fn lattice(radius: f64, origin: DVec3, spacing: DVec3, count: (u32, u32, u32)) -> Vec<Placed> {
+pub fn lattice(radius: f64, origin: DVec3, spacing: DVec3, count: (u32, u32, u32), axes: Option<(DVec3, DVec3)>) -> Vec<Placed> {
+    let (a, b) = axes.unwrap_or((DVec3::X, DVec3::Y));
+    let a = a.normalize();
+    let b = (b - b.dot(a) * a).normalize();
+    let c = a.cross(b);
     let mut out = Vec::with_capacity(count.0 as usize * count.1 as usize * count.2 as usize);
     for k in 0..count.2 {
         for j in 0..count.1 {
             for i in 0..count.0 {
-                let offset = DVec3::new(i as f64, j as f64, k as f64) * spacing;
+                let offset = i as f64 * spacing.x * a + j as f64 * spacing.y * b + k as f64 * spacing.z * c;
                 out.push(Placed::at(origin + offset, radius));
             }
         }
@@ -187,10 +191,26 @@ mod tests {
 
     #[test]
     fn lattice_positions() {
-        let p = lattice(0.1, DVec3::new(0.6, 0.155, 0.11), DVec3::splat(0.21), (25, 20, 20));
+        let p = lattice(0.1, DVec3::new(0.6, 0.155, 0.11), DVec3::splat(0.21), (25, 20, 20), None);
         assert_eq!(p.len(), 10_000);
         assert_eq!(p[1].position, DVec3::new(0.6 + 0.21, 0.155, 0.11));
         assert!((p[9999].position - DVec3::new(0.6 + 24.0 * 0.21, 0.155 + 19.0 * 0.21, 0.11 + 19.0 * 0.21)).length() < 1e-12);
+    }
+
+    /// Rows down a 40° slope: every layer k lies in a plane parallel to the slope, k
+    /// spacings above it along the slope's normal, and the (not quite perpendicular) second
+    /// axis is straightened.
+    #[test]
+    fn lattice_rows_follow_given_axes() {
+        let (s, c) = (40f64.to_radians().sin(), 40f64.to_radians().cos());
+        let down = DVec3::new(c, 0.0, -s);
+        let p = lattice(0.1, DVec3::ZERO, DVec3::splat(0.2), (3, 4, 5), Some((down, DVec3::Y + 0.3 * down)));
+        let normal = DVec3::new(s, 0.0, c);
+        for (n, q) in p.iter().enumerate() {
+            let (i, j, k) = (n % 3, n / 3 % 4, n / 12);
+            assert!((q.position.dot(normal) - 0.2 * k as f64).abs() < 1e-12, "sphere {n}: height above the slope");
+            assert!((q.position.dot(down) - 0.2 * i as f64).abs() < 1e-12 && (q.position.y - 0.2 * j as f64).abs() < 1e-12);
+        }
     }
 
     #[test]

@@ -56,7 +56,7 @@ pub fn resolve_generators(
         let mut bond_kind = 0;
         let mut rim: Option<(Vec<bool>, Motion)> = None;
         let placed: Vec<Placed> = match &generator.layout {
-            Layout::Lattice { radius, origin, spacing, count } => generators::lattice(*radius, *origin, *spacing, *count),
+            Layout::Lattice { radius, origin, spacing, count, axes } => generators::lattice(*radius, *origin, *spacing, *count, *axes),
             Layout::RandomBox { radius_min, radius_max, count, min, max, seed } => {
                 if radius_min > radius_max || (*max - *min).min_element() < 2.0 * radius_max {
                     return Err(src.error_in(&here("layout"), "RandomBox needs radius_min ≤ radius_max and a box wider than 2 radius_max"));

@@ -42,6 +42,22 @@ pub fn finite_pair<'de, D: Deserializer<'de>>(d: D) -> Result<(f64, f64), D::Err
     }
 }
 
+/// An optional pair of directions: two vectors with finite components, neither zero nor
+/// parallel to the other (the axes of a lattice).
+pub fn axes_opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<(DVec3, DVec3)>, D::Error> {
+    let (a, b) = <(DVec3, DVec3)>::deserialize(d)?;
+    if !(a.is_finite() && b.is_finite()) {
+        return Err(serde::de::Error::custom("expected two directions with finite components"));
+    }
+    if a.length() == 0.0 || a.normalize().cross(b).length() <= 1e-9 * b.length() {
+        return Err(serde::de::Error::custom(format!(
+            "the axes ({}, {}, {}) and ({}, {}, {}) must be two non-zero, non-parallel directions",
+            a.x, a.y, a.z, b.x, b.y, b.z
+        )));
+    }
+    Ok(Some((a, b)))
+}
+
 /// A positive finite number.
 pub fn positive<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
