@@ -45,8 +45,9 @@ fn estimate_command_prints_the_parts() {
     assert!(stdout.contains("F = F_p + F_d + F_g = 2258.9 kN"), "{stdout}");
 }
 
-/// `estimate --from-run` reads v, h, the loaded area and the dead-zone mass at the sample of
-/// the peak normal force (here the second row) and reports the run's peak beside the formula.
+/// `estimate --from-run` reads v, h and the dead-zone mass at the sample of the peak normal
+/// force (here the second row) and reports the run's peak beside the formula; the width is
+/// the paper's 13.5 m (its procedure), not the run's loaded area over h.
 #[test]
 fn estimate_reads_its_inputs_from_a_run() {
     let dir = std::env::temp_dir().join("flexdem-estimate-from-run");
@@ -56,14 +57,14 @@ fn estimate_reads_its_inputs_from_a_run() {
         &csv,
         "time_s,barrier_normal_force_N,barrier_loaded_area_m2,debris_approach_speed_m_per_s,debris_approach_depth_m,debris_dead_zone_mass_kg\n\
          1.0,1.0e5,5.0,6.0,0.5,0.0\n\
-         2.0,2.0e6,15.525,4.2,1.15,101946.99\n\
+         2.0,2.0e6,9.0,4.2,1.15,101946.99\n\
          3.0,1.0e6,20.0,1.0,2.0,2.0e5\n",
     )
     .unwrap();
     let table = flexdem::diagnostics::SeriesCsv::read(&csv).unwrap();
     let run = flexdem::study::impact::run_inputs(&table, "barrier", "debris", 9.81).unwrap();
     assert_eq!((run.time, run.velocity, run.depth, run.peak_force), (2.0, 4.2, 1.15, 2.0e6));
-    assert!((run.width() - 13.5).abs() < 1e-12);
+    assert_eq!(run.area, Some(9.0));
     assert!((run.dead_zone_weight - 1_000_100.0).abs() < 0.1);
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_flexdem"))
         .args(["estimate", "--from-run", csv.to_str().unwrap()])

@@ -6,8 +6,8 @@ use std::process::ExitCode;
 /// Inputs of `flexdem estimate`.
 #[derive(clap::Args)]
 pub struct EstimateArgs {
-    /// A finished run's series CSV: v, h, W and G are read at its peak normal force
-    /// (each can still be given, and then wins).
+    /// A finished run's series CSV: v, h and G are read at its peak normal force (each can
+    /// still be given, and then wins); W stays the paper's 13.5 m unless given.
     #[arg(long)]
     from_run: Option<PathBuf>,
     /// With --from-run: the structure whose `<name>_normal_force_N` peaks.
@@ -22,7 +22,8 @@ pub struct EstimateArgs {
     /// Flow depth h, m.
     #[arg(long)]
     depth: Option<f64>,
-    /// Barrier (deposit) width W, m.
+    /// Barrier (deposit) width W, m (with --from-run, default the paper's 13.5 m: the mean
+    /// length of the cables over the deposit).
     #[arg(long)]
     width: Option<f64>,
     /// Debris density ρ, kg/m³.
@@ -80,7 +81,7 @@ pub fn estimate(args: &EstimateArgs) -> ExitCode {
             Ok(run) => Some(run),
             Err(e) => {
                 eprintln!("error: {e}");
-                eprintln!("hint: the run needs Approach, DeadZone and Force (with area_cell) series, as scenarios/xiao2019_*.ron have");
+                eprintln!("hint: the run needs Approach, DeadZone and Force series, as scenarios/xiao2019_*.ron have");
                 return ExitCode::from(2);
             }
         },
@@ -93,7 +94,7 @@ pub fn estimate(args: &EstimateArgs) -> ExitCode {
             density: args.density,
             velocity: pick(args.velocity, run.map(|r| r.velocity), "velocity")?,
             depth: pick(args.depth, run.map(|r| r.depth), "depth")?,
-            width: pick(args.width, run.map(|r| r.width()), "width")?,
+            width: pick(args.width, run.map(|_| PAPER_WIDTH), "width")?,
             area: args.area,
             slope: args.slope,
             k,
@@ -117,9 +118,10 @@ pub fn estimate(args: &EstimateArgs) -> ExitCode {
         }
     };
     if let Some(r) = &run {
+        let area = r.area.map(|a| format!(" (its loaded area then: {a:.2} m²)")).unwrap_or_default();
         println!(
-            "from the run at its peak (t = {:.3} s): v = {:.3} m/s, h = {:.3} m, loaded area {:.2} m² → W = {:.2} m, G = {:.1} kN",
-            r.time, r.velocity, r.depth, r.area, r.width(), r.dead_zone_weight / 1e3
+            "from the run at its peak (t = {:.3} s): v = {:.3} m/s, h = {:.3} m, G = {:.1} kN{area}; W = {:.2} m as the paper takes it (A = h W)",
+            r.time, r.velocity, r.depth, r.dead_zone_weight / 1e3, inputs.width
         );
     }
     let f = empirical_impact_force(&inputs);

@@ -123,40 +123,38 @@ pub struct RunInputs {
     pub velocity: f64,
     /// Depth of the arriving flow, m (`<group>_approach_depth`).
     pub depth: f64,
-    /// Loaded area of the structure, m² (`<structure>_loaded_area`).
-    pub area: f64,
+    /// Loaded area of the structure, m² (`<structure>_loaded_area`, if the run has it).
+    pub area: Option<f64>,
     /// Weight of the dead zone, N (`<group>_dead_zone_mass` × g).
     pub dead_zone_weight: f64,
 }
 
-impl RunInputs {
-    /// Loaded width: area over depth, m.
-    pub fn width(&self) -> f64 {
-        self.area / self.depth
-    }
-}
+/// The paper's deposit width W: "the mean length of the cables over the deposit", 13.5 m
+/// (堆积宽度 l 取堆积区锚索的平均长度 13.5 m). The paper takes W from the barrier's geometry,
+/// not from a run, and the impact area as h W.
+pub const PAPER_WIDTH: f64 = 13.5;
 
-/// Reads v, h, the loaded area and the dead-zone weight from a run's series at the sample
+/// Reads v, h, the dead-zone weight (and the loaded area, if there) from a run's series at the sample
 /// of the peak `<structure>_normal_force_N`.
 pub fn run_inputs(csv: &crate::diagnostics::SeriesCsv, structure: &str, group: &str, g: f64) -> Result<RunInputs, String> {
     let force = csv.column(&format!("{structure}_normal_force_N"))?;
     let columns = [
         csv.column(&format!("{group}_approach_speed_m_per_s"))?,
         csv.column(&format!("{group}_approach_depth_m"))?,
-        csv.column(&format!("{structure}_loaded_area_m2"))?,
         csv.column(&format!("{group}_dead_zone_mass_kg"))?,
     ];
+    let area = csv.column(&format!("{structure}_loaded_area_m2")).ok();
     let row = csv
         .rows
         .iter()
         .filter(|r| r[force].is_finite())
         .max_by(|a, b| a[force].total_cmp(&b[force]))
         .ok_or("the run has no samples")?;
-    let [velocity, depth, area, mass] = columns.map(|c| row[c]);
+    let [velocity, depth, mass] = columns.map(|c| row[c]);
     if !(velocity > 0.0 && depth > 0.0) {
         return Err(format!("no flow in the approach window at the peak (t = {} s): speed {velocity}, depth {depth}", row[0]));
     }
-    Ok(RunInputs { time: row[0], peak_force: row[force], velocity, depth, area, dead_zone_weight: mass * g })
+    Ok(RunInputs { time: row[0], peak_force: row[force], velocity, depth, area: area.map(|c| row[c]), dead_zone_weight: mass * g })
 }
 
 #[cfg(test)]
