@@ -68,6 +68,10 @@ enum Command {
         /// Figure title.
         #[arg(long, default_value = "")]
         title: String,
+        /// A reference point `TIME,VALUE,LABEL` (VALUE in the column's units, scaled as the
+        /// curves), drawn as a cross, e.g. a published peak; may be repeated.
+        #[arg(long = "marker")]
+        markers: Vec<String>,
         /// Series CSV files, each as `FILE[@COLUMN][=LEGEND]` (`@COLUMN` overrides --column,
         /// to draw several columns of one run).
         #[arg(required = true)]
@@ -105,7 +109,7 @@ fn main() -> ExitCode {
         Command::Run { scenario, .. } | Command::Check { scenario } => scenario.clone(),
         Command::Estimate(args) => return cli::estimate::estimate(args),
         Command::Sweep { sweep, out, threads } => return cli::sweep::sweep(sweep, out.clone(), *threads),
-        Command::Plot { column, out, scale, label, title, runs } => return cli::plot::plot(column, out, *scale, label.as_deref(), title, runs),
+        Command::Plot { column, out, scale, label, title, markers, runs } => return cli::plot::plot(column, out, *scale, label.as_deref(), title, markers, runs),
         Command::Calibrate { diameter, youngs_modulus, break_force, poisson, sphere_radius, shear_ratio, write } => {
             let targets = flexdem::study::calibrate::CableTargets {
                 diameter: *diameter,

@@ -15,6 +15,16 @@ pub struct Curve<'a> {
     pub points: Vec<(f64, f64)>,
 }
 
+/// A reference point drawn as a black cross, e.g. a published value.
+pub struct Mark {
+    /// Position.
+    pub x: f64,
+    /// Position.
+    pub y: f64,
+    /// Legend text (empty: no legend).
+    pub label: String,
+}
+
 const FONT: &str = "sans-serif";
 const PALETTE: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
@@ -53,7 +63,12 @@ fn tick(v: &f64) -> String {
 
 /// Writes a 900 × 560 PNG with the curves; the error says which file could not be written.
 pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve]) -> Result<(), String> {
-    draw(path, title, x_label, y_label, curves, &tick, &tick, false)
+    draw(path, title, x_label, y_label, curves, &[], &tick, &tick, false)
+}
+
+/// [`line_plot`] with reference points (the axes take them in).
+pub fn line_plot_with_marks(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve], marks: &[Mark]) -> Result<(), String> {
+    draw(path, title, x_label, y_label, curves, marks, &tick, &tick, false)
 }
 
 /// [`line_plot`] on logarithmic axes, each point marked (positive values only: others are
@@ -64,17 +79,17 @@ pub fn log_log_plot(path: &Path, title: &str, x_label: &str, y_label: &str, curv
         .map(|c| Curve { label: c.label, points: c.points.iter().filter(|p| p.0 > 0.0 && p.1 > 0.0).map(|p| (p.0.log10(), p.1.log10())).collect() })
         .collect();
     let power = |v: &f64| format!("{:.1e}", 10f64.powf(*v));
-    draw(path, title, x_label, y_label, &logs, &power, &power, true)
+    draw(path, title, x_label, y_label, &logs, &[], &power, &power, true)
 }
 
 #[allow(clippy::too_many_arguments)]
-fn draw(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve], x_tick: &dyn Fn(&f64) -> String, y_tick: &dyn Fn(&f64) -> String, markers: bool) -> Result<(), String> {
+fn draw(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve], marks: &[Mark], x_tick: &dyn Fn(&f64) -> String, y_tick: &dyn Fn(&f64) -> String, markers: bool) -> Result<(), String> {
     register_font();
     let fail = |e: &dyn std::fmt::Display| format!("cannot draw {}: {e}", path.display());
     let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
-    let x = range(curves.iter().flat_map(|c| c.points.iter().map(|p| p.0)));
-    let y = range(curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)));
+    let x = range(curves.iter().flat_map(|c| c.points.iter().map(|p| p.0)).chain(marks.iter().map(|m| m.x)));
+    let y = range(curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).chain(marks.iter().map(|m| m.y)));
     let mut chart = ChartBuilder::on(&root)
         .caption(title, (FONT, 24))
         .margin(14)
@@ -103,7 +118,13 @@ fn draw(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve]
             chart.draw_series(curve.points.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(|e| fail(&e))?;
         }
     }
-    if curves.iter().any(|c| !c.label.is_empty()) {
+    for mark in marks {
+        let series = chart.draw_series(std::iter::once(Cross::new((mark.x, mark.y), 8, BLACK.stroke_width(3)))).map_err(|e| fail(&e))?;
+        if !mark.label.is_empty() {
+            series.label(mark.label.as_str()).legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(2)));
+        }
+    }
+    if curves.iter().any(|c| !c.label.is_empty()) || marks.iter().any(|m| !m.label.is_empty()) {
         chart
             .configure_series_labels()
             .label_font((FONT, 16))

@@ -258,4 +258,10 @@ fn plot_command_compares_runs() {
     let (code, err) = common::flexdem(&["plot", "--column", "speed", "--out", png.to_str().unwrap(), a.to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(err.contains("no column speed"), "{err}");
+    // A published value as a marker; a marker that is not two numbers is refused.
+    let (code, err) = common::flexdem(&["plot", "--column", "force_N", "--out", png.to_str().unwrap(), "--marker", "1.5,2500,study", a.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = common::flexdem(&["plot", "--column", "force_N", "--out", png.to_str().unwrap(), "--marker", "1.5;2500", a.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("expected TIME,VALUE[,LABEL]"), "{err}");
 }
