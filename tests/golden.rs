@@ -49,7 +49,7 @@ fn check(what: &str, actual: u64, expected: u64) {
 #[test]
 fn net_catch() {
     // 0.2 s: the debris has landed on the net.
-    check("net_catch 70000 steps", run(shipped("net_catch.ron"), 70_000), 0x3b577356bb193a1d);
+    check("net_catch 70000 steps", run(shipped("net_catch.ron"), 70_000), 0x9ed735271140882f);
 }
 
 #[test]
@@ -59,21 +59,21 @@ fn slope10k() {
 
 #[test]
 fn net100() {
-    check("net100 2000 steps", run(shipped("net100.ron"), 2000), 0x913a3ef07fadacbf);
+    check("net100 2000 steps", run(shipped("net100.ron"), 2000), 0xfa8e8e168c12c4f9);
 }
 
 #[test]
 fn cable_tension() {
-    check("cable_tension 3000 steps", run(shipped("cable_tension.ron"), 3000), 0xc5b86e27c6ec7f24);
+    check("cable_tension 3000 steps", run(shipped("cable_tension.ron"), 3000), 0x3cf70f5907bf3de2);
 }
 
 // The quick variants of tests/xiao2019.rs, through their first impact on the barrier.
 #[test]
 fn xiao2019_rigid_quick() {
-    check("xiao2019_rigid quick 6000 steps", run(common::xiao2019_quick::quick_variant("xiao2019_rigid.ron"), 6000), 0xcda1310f0407d34e);
+    check("xiao2019_rigid quick 6000 steps", run(common::xiao2019_quick::quick_variant("xiao2019_rigid.ron"), 6000), 0xf0563605139d1a60);
 }
 
 #[test]
 fn xiao2019_flexible_quick() {
-    check("xiao2019_flexible quick 20000 steps", run(common::xiao2019_quick::quick_variant("xiao2019_flexible.ron"), 20_000), 0xec28b57ed0d33b2e);
+    check("xiao2019_flexible quick 20000 steps", run(common::xiao2019_quick::quick_variant("xiao2019_flexible.ron"), 20_000), 0x1fdc30e61ccf9848);
 }

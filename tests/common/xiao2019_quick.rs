@@ -1,14 +1,14 @@
 //! The quick variants of the study's scenes (tests/xiao2019.rs runs them end to end,
 //! benches/barrier_impact.rs times the flexible one): the committed scenario files with 800
-//! debris spheres thrown at 6 m/s from just upstream of the barrier, 0.4 s simulated, the
-//! energy ledger added, no recording or plots.
+//! debris spheres sliding at 6 m/s down the slope's foot just upstream of the barrier, 0.4 s
+//! simulated, the energy ledger added, no recording or plots.
 
 use flexdem::scenario::Scene;
 use std::path::Path;
 
 /// Debris spheres in the quick variants.
 pub const DEBRIS_COUNT: f64 = 800.0;
-/// Their initial speed towards the barrier, m/s.
+/// Their initial speed down the slope, m/s.
 pub const DEBRIS_SPEED: f64 = 6.0;
 
 /// The scenario file with the quick debris source, duration and no recording or plots.
@@ -22,10 +22,13 @@ pub fn quick_variant(file: &str) -> Scene {
     let text = replace(text, "duration: 5.0,", "duration: 0.4,");
     let text = replace(
         text,
-        "material: \"debris\",\n            layout: RandomBox(radius_min: 0.1, radius_max: 0.1, count: 9740,\n                              min: (-7.3, -4.9, 6.25), max: (-2.3, 4.9, 9.75), seed: 2019),",
-        &format!("material: \"debris\", velocity: ({DEBRIS_SPEED}, 0, 0),
-            layout: RandomBox(radius_min: 0.1, radius_max: 0.1, count: {DEBRIS_COUNT},
-                              min: (0.2, -4.5, 0.0), max: (1.6, 4.5, 2.0), seed: 1),"),
+        "layout: Lattice(radius: 0.1, origin: (-10.974063, -4.7, 9.340179), spacing: (0.2, 0.2, 0.2),\n                            count: (29, 48, 7), axes: ((0.766044, 0, -0.642788), (0, 1, 0))),",
+        // A layer two spheres deep sliding down the slope's foot at DEBRIS_SPEED, its front
+        // 0.4 m from the barrier.
+        &format!("velocity: ({:.6}, 0, {:.6}),
+            layout: Lattice(radius: 0.1, origin: (-1.390563, -3.9, 1.298667), spacing: (0.2, 0.2, 0.2),
+                            count: (10, 40, 2), axes: ((0.766044, 0, -0.642788), (0, 1, 0))),",
+            DEBRIS_SPEED * 0.766044, -DEBRIS_SPEED * 0.642788),
     );
     let text = replace(text, "        Plots(dir: \"plots\"),\n", "");
     let text = replace(text, "series: [\n", "series: [\n            Energy,\n");
