@@ -105,6 +105,9 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if !matches!(cli.command, Command::Run { .. } | Command::Sweep { .. }) {
+        cli::quiet_on_closed_stdout();
+    }
     let path = match &cli.command {
         Command::Run { scenario, .. } | Command::Check { scenario } => scenario.clone(),
         Command::Estimate(args) => return cli::estimate::estimate(args),

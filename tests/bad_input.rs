@@ -110,3 +110,19 @@ fn diagnostic_of_an_unknown_group() {
 fn two_generators_with_one_name() {
     rejects("duplicate_group.ron", "5:22", "the generator name \"debris\" is used twice");
 }
+
+/// A print-only command whose stdout is closed (`flexdem estimate … | head -c0`) ends
+/// without a panic message.
+#[test]
+fn a_closed_stdout_ends_a_print_only_command_quietly() {
+    // The pipe's read end is closed before the command starts, so its first line meets it.
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_flexdem"))
+        .args(["estimate", "--velocity", "4.2", "--depth", "1.15", "--width", "13.5"])
+        .stdout(writer)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+}
