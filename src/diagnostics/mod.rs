@@ -165,25 +165,31 @@ pub fn by_id<C: Component + Clone>(world: &mut World) -> Vec<C> {
 /// Calls `visit(force on the target, contact point)` for every touching contact between
 /// a particle of `group` and a target particle or wall, in a fixed order.
 pub fn for_each_target_contact(world: &mut World, group: u16, targets: &Targets, mut visit: impl FnMut(DVec3, DVec3)) {
-    let groups: Vec<u16> = by_id::<GroupIndex>(world).into_iter().map(|g| g.0).collect();
-    let x: Vec<DVec3> = by_id::<Position>(world).into_iter().map(|p| p.0).collect();
-    let r: Vec<f64> = by_id::<Radius>(world).into_iter().map(|r| r.0).collect();
+    // Group, centre and radius by id, in one pass (a time mean runs this every step).
+    let mut q = world.query_filtered::<(&ParticleId, &GroupIndex, &Position, &Radius), With<Particle>>();
+    let n = q.iter(world).len();
+    let (mut groups, mut x, mut r) = (vec![0u16; n], vec![DVec3::ZERO; n], vec![0.0; n]);
+    for (id, g, p, radius) in q.iter(world) {
+        let k = id.0 as usize;
+        (groups[k], x[k], r[k]) = (g.0, p.0, radius.0);
+    }
     if let (Some(list), Some(contacts)) = (world.get_resource::<NeighborList>(), world.get_resource::<PairContacts>()) {
         for (k, &[i, j]) in list.pairs.iter().enumerate() {
             if contacts.normal[k] == 0.0 {
                 continue;
             }
             let (i, j) = (i as usize, j as usize);
-            let f_on_i = contacts.output[k].force;
+            let sign = if groups[i] == group && targets.groups[groups[j] as usize] {
+                -1.0
+            } else if groups[j] == group && targets.groups[groups[i] as usize] {
+                1.0
+            } else {
+                continue;
+            };
             // The contact point, R − δ/2 from i's centre towards j.
             let d = x[j] - x[i];
             let dist = d.length();
-            let point = x[i] + (r[i] - 0.5 * (r[i] + r[j] - dist)) * d / dist;
-            if groups[i] == group && targets.groups[groups[j] as usize] {
-                visit(-f_on_i, point);
-            } else if groups[j] == group && targets.groups[groups[i] as usize] {
-                visit(f_on_i, point);
-            }
+            visit(sign * contacts.output[k].force, x[i] + (r[i] - 0.5 * (r[i] + r[j] - dist)) * d / dist);
         }
     }
     if let Some(walls) = world.get_resource::<WallContacts>() {
