@@ -114,7 +114,7 @@ row("first impact, net", 1.58, FS, impact, "s")
 row("first impact, wall", 1.58, RS, impact, "s")
 row("largest (front) speed before impact, wall", 11.0, RS, front_speed, "m/s", "{:.1f}")
 row("mean debris speed at impact, wall", 4.2, RS, lambda s: at(s, "debris_mean_speed_m_per_s", impact(s)), "m/s")
-row("mean speed at the wall at its peak force", 4.2, RS, lambda s: at(s, "debris_approach_speed_m_per_s", peak(s, "barrier_normal_force_mean_50ms_N")[1]), "m/s")
+row("mean speed in the face strip at the wall's 50 ms peak", 4.2, RS, lambda s: at(s, "debris_approach_speed_m_per_s", peak(s, "barrier_normal_force_mean_50ms_N")[1]), "m/s")
 row("largest speed at 2.8 s, net", 8.42, FS, lambda s: at(s, "debris_max_speed_m_per_s", 2.8), "m/s")
 row("largest speed at 2.8 s, wall", 6.31, RS, lambda s: at(s, "debris_max_speed_m_per_s", 2.8), "m/s")
 for c, paper in [("Cab5", 152.64), ("Cab4", 58.85)]:
@@ -173,8 +173,8 @@ if fcsv:
 if fcsv and rcsv:
     plot("fig12_w_k.png", "Fig. 12: kinetic energy ratio W_k", "W_k", 1, [f"{fcsv}@debris_W_k=flexible net", f"{rcsv}@debris_W_k=rigid wall"])
     plot("fig13_f_m.png", "Fig. 13: dead-zone mass fraction F_m", "F_m", 1, [f"{fcsv}@debris_F_m=flexible net", f"{rcsv}@debris_F_m=rigid wall"])
-series16 = ([f"{fcsv}@barrier_normal_force_mean_50ms_N=flexible net (50 ms mean)"] if fcsv else []) + \
-           ([f"{rcsv}@barrier_normal_force_mean_50ms_N=rigid wall (50 ms mean)", f"{rcsv}@barrier_normal_force_N=rigid wall (samples)"] if rcsv else [])
+series16 = ([f"{rcsv}@barrier_normal_force_N=rigid wall (samples)", f"{rcsv}@barrier_normal_force_mean_50ms_N=rigid wall (50 ms mean)"] if rcsv else []) + \
+           ([f"{fcsv}@barrier_normal_force_N=flexible net (samples)", f"{fcsv}@barrier_normal_force_mean_50ms_N=flexible net (50 ms mean)"] if fcsv else [])
 if series16:
     plot("fig16_normal_force.png", "Fig. 16: total normal impact force", "normal force (kN)", 1000, series16)
 print(f"\nfigures written to {out.relative_to(ROOT)}/", file=sys.stderr)
