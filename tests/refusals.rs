@@ -138,6 +138,20 @@ fn a_step_above_forty_percent_of_the_limit_is_a_located_warning() {
     assert!(stderr.starts_with(&format!("{path}:1:48: warning: the time step is 60 % of the Rayleigh limit")), "{stderr}");
 }
 
+/// Predicted dashpots with rolling friction at the study's 20 % of the Rayleigh step are
+/// warned about at the field (docs/error_vs_runtime.md §1c); the default is not.
+#[test]
+fn predicted_dashpots_with_rolling_friction_at_a_large_step_are_a_located_warning() {
+    let rolling = variant("friction: 0.5,", "friction: 0.5, rolling_friction: 0.2,");
+    let predicted = rolling.replace("gravity: (0, 0, -9.81))", "gravity: (0, 0, -9.81), dashpot_velocity: Predicted)");
+    let (code, stderr, _) = check("predicted_rolling", &predicted);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stderr.contains(":1:") && stderr.contains("warning: Predicted dashpots with rolling friction at 20 % of the Rayleigh step"), "{stderr}");
+    let (code, stderr, _) = check("halfstep_rolling", &rolling);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(!stderr.contains("Predicted"), "{stderr}");
+}
+
 #[test]
 fn thousands_of_worker_threads_are_refused() {
     let (_, _, path) = check("threads", BASE);

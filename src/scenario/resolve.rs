@@ -92,6 +92,21 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
     let binding = plugins.0.iter().filter_map(|p| p.step_bound()).fold(rayleigh, StepBound::min);
     let mut warnings = Vec::new();
     let dt = choose_dt(&s.solver, spawned.rayleigh_dt, binding, src, &mut warnings)?;
+    // Measured (docs/error_vs_runtime.md §1c): predicted dashpots with rolling friction go
+    // wrong between about 17 and 30 % of the Rayleigh step (losses doubled, ledger off 34 %).
+    let fraction = dt / spawned.rayleigh_dt;
+    if s.solver.dashpot_velocity == crate::world::kicks::DashpotVelocity::Predicted
+        && s.interactions.iter().any(|i| i.rolling_friction > 0.0)
+        && fraction > 0.15
+    {
+        warnings.push(
+            src.error_in(
+                &[At::Field("solver"), At::Field("dashpot_velocity")],
+                format!("Predicted dashpots with rolling friction at {:.0} % of the Rayleigh step: above 15 % they were measured to double the dashpot losses of a dense layer", 100.0 * fraction),
+            )
+            .with_hint("use the default HalfStep, or a step below 15 % of the Rayleigh step (docs/error_vs_runtime.md §1c)"),
+        );
+    }
     let spawn_times = spawned.batches.iter().filter_map(|b| Some((b.particles.first()?.id.0, b.start_time))).collect();
     Ok(Scene {
         name: s.name.clone(),
