@@ -11,6 +11,7 @@ pub mod broad_phase;
 pub mod contact;
 pub mod diagnostics;
 pub mod dissipator;
+pub mod dump;
 pub mod external;
 pub mod integrate;
 pub mod interrupt;

@@ -17,11 +17,12 @@
 //! 8. [`Stage::IntegrateFinal`]: second half-kick, stability watchdog, clock advance.
 //! 9. [`Stage::Diagnostics`]: the energy terms that accrue over a step (losses, input work;
 //!    while the ledger is written), the energy watch, then the series sampled at their interval.
-//! 10. [`Stage::Record`]: a Rerun frame every recording interval (when asked for).
+//! 10. [`Stage::Record`]: a Rerun frame every recording interval, the broken-bond log and
+//!     the particle and bond dumps (each when asked for).
 //!
 //! Inside a stage, plugins that add to the same sum take their place through the sub-sets
 //! declared below ([`SpawnSystems`], [`ContactSystems`], [`PostForceSystems`],
-//! [`DiagnosticsSystems`]): the order
+//! [`DiagnosticsSystems`], [`OutputSystems`]): the order
 //! forces are added in is said here once, and no plugin names another's system.
 //!
 //! The schedule runs single-threaded with ambiguity detection as an error: systems are
@@ -112,6 +113,17 @@ pub enum DiagnosticsSystems {
     Series,
 }
 
+/// Places within [`Stage::Record`], in order (each writes its own files).
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum OutputSystems {
+    /// The Rerun recording.
+    Recording,
+    /// Event logs (broken bonds).
+    Logs,
+    /// Particle and bond dumps.
+    Dumps,
+}
+
 /// Present while the schedule runs as the sampling pass: nothing moves, only the
 /// Diagnostics and Record stages run (the series' and the recording's t = 0).
 #[derive(Resource, Debug, Default)]
@@ -170,5 +182,6 @@ pub fn new_step_schedule() -> Schedule {
             .chain()
             .in_set(Stage::Diagnostics),
     );
+    schedule.configure_sets((OutputSystems::Recording, OutputSystems::Logs, OutputSystems::Dumps).chain().in_set(Stage::Record));
     schedule
 }

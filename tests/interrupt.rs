@@ -24,9 +24,7 @@ const SCENE: &str = "(name: \"interrupt\", solver: (dt: Fixed(1e-5), duration: 1
 /// Starts a run, sends `signal` once it has printed its start line and run a little;
 /// returns the exit code, the whole stderr and the run folder.
 fn interrupted_run(name: &str, signal: i32) -> (Option<i32>, String, PathBuf) {
-    let dir = std::env::temp_dir().join(format!("flexdem-interrupt-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::fresh_dir(&format!("interrupt-{name}"));
     let scene = dir.join("scene.ron");
     std::fs::write(&scene, SCENE).unwrap();
     let out = dir.join("run");

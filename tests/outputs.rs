@@ -5,16 +5,8 @@
 
 mod common;
 use flexdem::diagnostics::SeriesCsv;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
-
-/// A fresh, empty temporary folder.
-fn fresh_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("flexdem-outputs-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// Spheres launched sideways over a floor for `duration` s, with the given outputs.
 fn scenario(duration: f64, outputs: &str) -> String {
@@ -41,7 +33,7 @@ fn write_scenario(dir: &Path, text: &str) -> String {
 /// the CSV was opened at the first row: the run went to its end, exited 0, saved nothing.
 #[test]
 fn an_output_folder_that_cannot_be_created_stops_the_run_before_its_first_step() {
-    let dir = fresh_dir("unwritable");
+    let dir = common::fresh_dir("outputs-unwritable");
     let scene = write_scenario(&dir, &scenario(0.01, "Csv(file: \"series.csv\", interval: 0.001), Plots(dir: \"plots\")"));
     let blocker = dir.join("a_file");
     std::fs::write(&blocker, "not a folder").unwrap();
@@ -57,7 +49,7 @@ fn an_output_folder_that_cannot_be_created_stops_the_run_before_its_first_step()
 /// recording, series and summary keep their bytes. Before, check truncated run.rrd.
 #[test]
 fn check_leaves_an_earlier_runs_files_untouched() {
-    let dir = fresh_dir("check");
+    let dir = common::fresh_dir("outputs-check");
     let scene = write_scenario(
         &dir,
         &scenario(0.01, "Csv(file: \"series.csv\", interval: 0.001), Plots(dir: \"plots\"), Rrd(file: \"run.rrd\", interval: 0.001)"),
@@ -108,7 +100,7 @@ fn run_with_file_size_limit(args: &[&str], limit: u64) -> (Option<i32>, String) 
 /// the CSV holds. Before, a warning switched the series off and the run went on, exit 0.
 #[test]
 fn a_write_error_mid_run_stops_it_and_leaves_the_csv_at_a_row_boundary() {
-    let dir = fresh_dir("write-error");
+    let dir = common::fresh_dir("outputs-write-error");
     let scene = write_scenario(&dir, &scenario(0.2, "Csv(file: \"series.csv\", interval: 0.001)"));
     let out = dir.join("run");
     // Rows are ~75 bytes: a limit not on a row boundary makes the failing row half-fit.
@@ -132,7 +124,7 @@ fn a_write_error_mid_run_stops_it_and_leaves_the_csv_at_a_row_boundary() {
 /// at t = interval and such a run wrote no CSV at all.
 #[test]
 fn the_series_start_at_t0_and_a_run_shorter_than_an_interval_writes_its_first_and_last_rows() {
-    let dir = fresh_dir("t0");
+    let dir = common::fresh_dir("outputs-t0");
     let scene = write_scenario(&dir, &scenario(0.01, "Csv(file: \"series.csv\", interval: 0.001)"));
     let out = dir.join("run");
     let (code, stderr) = common::flexdem(&["run", &scene, "--out", out.to_str().unwrap(), "--steps", "10"]);

@@ -22,7 +22,7 @@ The rules (table RULES below):
  4. Plugins order against each other only through the sub-sets of src/schedule.rs: no
     `.after(crate::…)` / `.before(crate::…)` anywhere in src/.
  5. Physics never imports outputs: the modules of the rule's `physics` list do not import
-    crate::diagnostics or crate::record.
+    crate::diagnostics, crate::record or crate::dump.
  6. The ledger (src/diagnostics/ledger.rs) imports only crate::world (its own folder via
     `super::` is fine).
  7. No import cycle between top-level modules: in each strongly connected group of the
@@ -80,8 +80,8 @@ RULES = [
     {
         "id": 5, "enforced": True, "kind": "layer",
         "physics": ["spawn", "broad_phase", "contact", "wall", "bond", "integrate", "external", "dissipator"],
-        "outputs": ["diagnostics", "record"],
-        "statement": "physics never imports outputs: spawn, broad_phase, contact, wall, bond, integrate, external, dissipator do not import crate::diagnostics or crate::record",
+        "outputs": ["diagnostics", "record", "dump"],
+        "statement": "physics never imports outputs: spawn, broad_phase, contact, wall, bond, integrate, external, dissipator do not import crate::diagnostics, crate::record or crate::dump",
         "hint": "move the shared function or resource down to the physics side (or src/world/) and let the output import it",
     },
     {

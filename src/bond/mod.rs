@@ -10,6 +10,7 @@
 //! a fixed order. Hertz-Mindlin keeps acting where bonded spheres overlap.
 
 pub mod auto_bond;
+pub mod break_log;
 pub mod config;
 pub mod formation;
 pub mod parallel_bond;

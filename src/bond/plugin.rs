@@ -1,13 +1,14 @@
 //! The bond plugins: [`BondPlugin`] (forces, the generators' bonds as their batches
 //! appear, auto-bonding rules, the stiffness bound on the step) and [`BreakagePlugin`].
 
+use super::break_log::{self, write_break_log, BreakLog};
 use super::auto_bond::{auto_bond_pairs, AutoBond};
 use super::resolve::ResolvedBondTypes;
 use super::stability::bond_time_step;
 use super::{apply_bond_forces, break_bonds, elastic_energy, formation, update_bonds, Bond, BondState, BondTopology, BondTypes, BrokenBonds, FailingBonds};
 use crate::world::energy::{Account, EnergyTerms};
 use crate::plugin::{BuildCtx, Plugin};
-use crate::schedule::{PostForceSystems, SpawnSystems, Stage};
+use crate::schedule::{OutputSystems, PostForceSystems, SpawnSystems, Stage};
 use crate::world::components::{Particle, ParticleBundle};
 use crate::world::stability::StepBound;
 use crate::world::time::Clock;
@@ -133,12 +134,15 @@ fn bond_limit<'a>(
 }
 
 /// Bond failure; on when some bond type has a finite strength.
-pub struct BreakagePlugin;
+pub struct BreakagePlugin {
+    /// A run that writes outputs also writes the broken-bond log ([`super::break_log`]).
+    log: bool,
+}
 
 impl BreakagePlugin {
-    /// On with the bonds, when some type can break.
-    pub fn resolve(bonds: Option<&BondPlugin>) -> Option<Self> {
-        bonds.filter(|b| b.breakable()).map(|_| BreakagePlugin)
+    /// On with the bonds, when some type can break; `log` when the run writes outputs.
+    pub fn resolve(bonds: Option<&BondPlugin>, log: bool) -> Option<Self> {
+        bonds.filter(|b| b.breakable()).map(|_| BreakagePlugin { log })
     }
 }
 
@@ -149,13 +153,26 @@ impl Plugin for BreakagePlugin {
     fn reason(&self) -> String {
         "σ_max ≥ σ_c or τ_max ≥ τ_c removes a bond".to_owned()
     }
-    fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
+    fn build(&self, ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
         world.init_resource::<BrokenBonds>();
         world.init_resource::<FailingBonds>();
         let any_failing = |f: Res<FailingBonds>| !f.0.is_empty();
         schedule.add_systems(break_bonds.run_if(any_failing).in_set(Stage::Breakage));
         // A bond breaks with the elastic energy it held: lost.
         world.resource_mut::<EnergyTerms>().register("broken_bonds", Account::Lost, |w| w.resource::<BrokenBonds>().0.iter().map(|b| b.energy).sum());
+        if self.log {
+            world.insert_resource(BreakLog::new(ctx.out_dir.join(break_log::FILE)));
+            schedule.add_systems(write_break_log.in_set(OutputSystems::Logs));
+        }
         Ok(())
+    }
+    fn open_outputs(&self, world: &mut World) -> Result<(), String> {
+        match world.get_resource_mut::<BreakLog>() {
+            Some(mut log) => log.open(),
+            None => Ok(()),
+        }
+    }
+    fn finish_outputs(&self, world: &mut World, _scenario: &str) -> Result<Vec<std::path::PathBuf>, String> {
+        Ok(world.get_resource::<BreakLog>().map(|l| l.path.clone()).into_iter().collect())
     }
 }

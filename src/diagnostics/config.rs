@@ -1,6 +1,6 @@
 //! The `outputs` section: the CSV series, the plots and the recording a run writes.
 
-use crate::world::checked::{finite, finite_opt, positive, positive_opt};
+use crate::world::checked::{finite, finite_opt, non_negative_list, positive, positive_opt};
 use glam::DVec3;
 use serde::Deserialize;
 pub use super::means::MeanSpec;
@@ -34,6 +34,35 @@ pub enum OutputSpec {
     Plots {
         /// Folder inside the run folder.
         dir: String,
+    },
+    /// Per-particle state at chosen times, for ParaView and Python (`src/dump`): in `dir`,
+    /// per frame `particles_<step>.vtp` (VTK point data) and `particles_<step>.csv`, the
+    /// walls as `walls.vtp` (per frame if a wall moves), and `particles.pvd`, the collection
+    /// ParaView opens with the frames' times. Frames every `interval` s from t = 0 and at `times`.
+    Particles {
+        /// Folder inside the run folder (default `dump`).
+        #[serde(default = "dump_dir")]
+        dir: String,
+        /// A frame every this many seconds of simulated time, from t = 0.
+        #[serde(default, deserialize_with = "positive_opt")]
+        interval: Option<f64>,
+        /// Frames at these times too, s (each at the nearest step).
+        #[serde(default, deserialize_with = "non_negative_list")]
+        times: Vec<f64>,
+    },
+    /// Per-bond state at chosen times (`src/dump`): in `dir`, per frame `bonds_<step>.vtp`
+    /// (VTK lines between the particle centres, cell data) and `bonds_<step>.csv`, and
+    /// `bonds.pvd`: ends, type, length, tension, shear force, moments, stresses over strengths.
+    Bonds {
+        /// Folder inside the run folder (default `dump`).
+        #[serde(default = "dump_dir")]
+        dir: String,
+        /// A frame every this many seconds of simulated time, from t = 0.
+        #[serde(default, deserialize_with = "positive_opt")]
+        interval: Option<f64>,
+        /// Frames at these times too, s (each at the nearest step).
+        #[serde(default, deserialize_with = "non_negative_list")]
+        times: Vec<f64>,
     },
     /// A Rerun recording (`.rrd`): particles, bonds, walls and the series, one frame per
     /// interval of simulated time. Open it with `rerun FILE.rrd` (README).
@@ -135,6 +164,10 @@ pub enum SeriesSpec {
         #[serde(default, deserialize_with = "positive_opt")]
         area_cell: Option<f64>,
     },
+}
+
+fn dump_dir() -> String {
+    "dump".to_owned()
 }
 
 fn rest_speed() -> f64 {

@@ -25,9 +25,9 @@ use crate::output::WriteFailure;
 use crate::plugin::{BuildCtx, Plugin};
 use crate::diagnostics::config::OutputSpec;
 use std::path::PathBuf;
-use crate::schedule::{SamplingOnly, Stage};
+use crate::schedule::{OutputSystems, SamplingOnly};
 use crate::world::time::Clock;
-use crate::wall::{Wall, WallOffset, WallShape};
+use crate::wall::{Wall, WallOffset};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 
@@ -41,7 +41,8 @@ pub struct Recorder {
     interval_steps: u64,
     /// Step of the last frame logged.
     last_frame: Option<u64>,
-    half_size: f64,
+    /// Where planes are drawn ([`crate::world::index::ParticleSummary::plane_square`]).
+    plane_square: (DVec3, f64),
     max_speed: Option<f64>,
     max_tension: Option<f64>,
 }
@@ -50,32 +51,15 @@ fn to_f32(v: DVec3) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
 }
 
-/// Triangles of a wall at its current offset (planes as a square of `half_size`).
-fn wall_triangles(wall: &Wall, offset: DVec3, half_size: f64) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
-    match &wall.shape {
-        WallShape::Plane { point, normal } => {
-            let e1 = normal.any_orthonormal_vector() * half_size;
-            let e2 = normal.cross(e1.normalize()) * half_size;
-            let c = *point + offset;
-            (vec![to_f32(c - e1 - e2), to_f32(c + e1 - e2), to_f32(c + e1 + e2), to_f32(c - e1 + e2)], vec![[0, 1, 2], [0, 2, 3]])
-        }
-        WallShape::Rectangle { origin, u, v } => {
-            let o = *origin + offset;
-            (vec![to_f32(o), to_f32(o + *u), to_f32(o + *u + *v), to_f32(o + *v)], vec![[0, 1, 2], [0, 2, 3]])
-        }
-        WallShape::Mesh(mesh) => (mesh.vertices.iter().map(|v| to_f32(*v + offset)).collect(), mesh.triangles.clone()),
-    }
-}
-
-fn log_walls(rec: &rerun::RecordingStream, world: &mut World, half_size: f64, moving_only: bool) -> rerun::RecordingStreamResult<()> {
+fn log_walls(rec: &rerun::RecordingStream, world: &mut World, (centre, half_size): (DVec3, f64), moving_only: bool) -> rerun::RecordingStreamResult<()> {
     let mut q = world.query::<(&Wall, &WallOffset)>();
     for (wall, offset) in q.iter(world) {
         let moving = wall.velocity != DVec3::ZERO;
         if moving_only != moving {
             continue;
         }
-        let (vertices, triangles) = wall_triangles(wall, offset.0, half_size);
-        let mesh = rerun::Mesh3D::new(vertices).with_triangle_indices(triangles).with_albedo_factor(rerun::datatypes::Rgba32::from_unmultiplied_rgba(150, 150, 150, 120));
+        let (vertices, triangles) = wall.shape.triangles(offset.0, centre, half_size);
+        let mesh = rerun::Mesh3D::new(vertices.into_iter().map(to_f32)).with_triangle_indices(triangles).with_albedo_factor(rerun::datatypes::Rgba32::from_unmultiplied_rgba(150, 150, 150, 120));
         let path = format!("world/walls/{}", wall.name);
         if moving { rec.log(path, &mesh)? } else { rec.log_static(path, &mesh)? }
     }
@@ -84,9 +68,9 @@ fn log_walls(rec: &rerun::RecordingStream, world: &mut World, half_size: f64, mo
 
 fn log_frame(world: &mut World) -> rerun::RecordingStreamResult<()> {
     let clock = *world.resource::<Clock>();
-    let (rec, half_size, max_speed, max_tension) = {
+    let (rec, plane_square, max_speed, max_tension) = {
         let r = world.resource::<Recorder>();
-        (r.rec.clone(), r.half_size, r.max_speed, r.max_tension)
+        (r.rec.clone(), r.plane_square, r.max_speed, r.max_tension)
     };
     rec.set_time_sequence("step", clock.step as i64);
     rec.set_duration_secs("sim_time", clock.time);
@@ -117,7 +101,7 @@ fn log_frame(world: &mut World) -> rerun::RecordingStreamResult<()> {
             rec.log("world/broken_bonds", &rerun::Points3D::new(centres).with_colors([rerun::Color::from_rgb(255, 220, 0)]).with_radii([0.01f32]))?;
         }
     }
-    log_walls(&rec, world, half_size, true)?;
+    log_walls(&rec, world, plane_square, true)?;
 
     // With a Csv output, the series are logged as they are sampled (record_series).
     if !world.contains_resource::<SeriesTable>() {
@@ -218,18 +202,16 @@ impl Plugin for RecordPlugin {
                 .to_vec(),
         };
         layout::send_layout(&rec, &columns).map_err(|e| format!("cannot write the viewer layout: {e}"))?;
-        // Planes are drawn as squares as large as the scene.
-        let (lo, hi) = (ctx.index.particles.lo, ctx.index.particles.hi);
-        let half_size = if lo.x.is_finite() { (hi - lo).max_element().max(1.0) } else { 1.0 };
+        let plane_square = ctx.index.particles.plane_square();
         let dt = ctx.dt;
         let interval_steps = ((interval / dt).round() as u64).max(1);
         // The wall plugin, built before this one, has spawned the walls.
-        log_walls(&rec, world, half_size, false).map_err(|e| format!("cannot record the walls: {e}"))?;
+        log_walls(&rec, world, plane_square, false).map_err(|e| format!("cannot record the walls: {e}"))?;
         let path = ctx.out_dir.join(&self.path);
-        world.insert_resource(Recorder { rec, path, opened: false, interval_steps, last_frame: None, half_size, max_speed, max_tension });
+        world.insert_resource(Recorder { rec, path, opened: false, interval_steps, last_frame: None, plane_square, max_speed, max_tension });
         // Until the recording is closed (finish_outputs takes it).
         let open = resource_exists::<Recorder>;
-        schedule.add_systems((record_frame, record_series).chain().run_if(open).in_set(Stage::Record));
+        schedule.add_systems((record_frame, record_series).chain().run_if(open).in_set(OutputSystems::Recording));
         Ok(())
     }
 

@@ -86,22 +86,26 @@ pub fn check_names(scenario: &Scenario, src: &Source) -> Result<(), ScenarioErro
 }
 
 fn check_outputs(outputs: &[OutputSpec], src: &Source) -> Result<(), ScenarioError> {
-    let mut paths: Vec<(&str, &str)> = Vec::new();
+    // (kind, path, is a folder): folder outputs name their files apart, so they may share one.
+    let mut paths: Vec<(&str, &str, bool)> = Vec::new();
     for (o, output) in outputs.iter().enumerate() {
         let (kind, path, field) = match output {
             OutputSpec::Csv { file, .. } => ("Csv", file, "file"),
             OutputSpec::Plots { dir } => ("Plots", dir, "dir"),
             OutputSpec::Rrd { file, .. } => ("Rrd", file, "file"),
+            OutputSpec::Particles { dir, .. } => ("Particles", dir, "dir"),
+            OutputSpec::Bonds { dir, .. } => ("Bonds", dir, "dir"),
         };
+        let folder = field == "dir";
         let at = [At::Field("outputs"), At::Item(o), At::Field(field)];
-        if paths.iter().any(|(k, _)| *k == kind) {
+        if paths.iter().any(|(k, ..)| *k == kind) {
             return Err(src
                 .error_in(&[At::Field("outputs"), At::Item(o)], format!("a second {kind} output: a run writes at most one"))
                 .with_hint(if kind == "Csv" { "put every series into the one Csv output's `series` list" } else { "keep one" }));
         }
         check_output_path(path, src, &at)?;
         let clean = |p: &str| Path::new(p).components().filter(|c| *c != Component::CurDir).collect::<std::path::PathBuf>();
-        if let Some((other, _)) = paths.iter().find(|(_, p)| clean(p) == clean(path)) {
+        if let Some((other, ..)) = paths.iter().find(|(_, p, f)| !(folder && *f) && clean(p) == clean(path)) {
             return Err(src.error_in(&at, format!("the {kind} output would write to {path:?}, which the {other} output writes too")));
         }
         // The summary is written beside the CSV.
@@ -116,12 +120,12 @@ fn check_outputs(outputs: &[OutputSpec], src: &Source) -> Result<(), ScenarioErr
                 }
             }
             let summary = Path::new(file).with_extension("summary.ron");
-            if let Some((other, _)) = paths.iter().find(|(_, p)| clean(p) == summary) {
+            if let Some((other, ..)) = paths.iter().find(|(_, p, _)| clean(p) == summary) {
                 return Err(src.error_in(&at, format!("the Csv's summary {} is the {other} output's path", summary.display())));
             }
             check_series(series, o, src)?;
         }
-        paths.push((kind, path));
+        paths.push((kind, path, folder));
     }
     Ok(())
 }

@@ -14,6 +14,7 @@ use crate::contact::{ContactConfig, ContactLaw, ParticleContactPlugin};
 use crate::diagnostics::resolve::check_output_names;
 use crate::diagnostics::DiagnosticsPlugin;
 use crate::dissipator::DissipatorPlugin;
+use crate::dump::DumpPlugin;
 use crate::external::{DampingPlugin, LoadPlugin};
 use crate::integrate::IntegratePlugin;
 use crate::plugin::Plugin;
@@ -61,7 +62,7 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
     let particles: Vec<_> = spawned.batches.iter().flat_map(|b| &b.particles).collect();
     let generated_bonds = spawned.batches.iter().map(|b| (b.start_time, b.bonds.clone())).collect();
     let bonds = BondPlugin::resolve(&bond_types, &auto_bonds, generated_bonds, &particles);
-    let breakage = BreakagePlugin::resolve(bonds.as_ref());
+    let breakage = BreakagePlugin::resolve(bonds.as_ref(), !s.outputs.is_empty());
     let loads = spawned
         .batches
         .iter()
@@ -70,6 +71,7 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
         .collect();
     let dissipators = DissipatorPlugin::resolve(&s.dissipators, &index, &particles, src)?;
     let diagnostics = DiagnosticsPlugin::resolve(&s.outputs, bonds.is_some());
+    let dumps = DumpPlugin::resolve(&s.outputs, s.solver.duration, bonds.is_some(), src)?;
     let ledger = diagnostics.as_ref().is_some_and(|d| d.ledger());
 
     let mut plugins = Plugins::default();
@@ -86,6 +88,7 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
     plugins.add_some(diagnostics);
     #[cfg(feature = "record")]
     plugins.add_some(crate::record::RecordPlugin::resolve(&s.outputs));
+    plugins.add_some(dumps);
 
     // The Hertz contact's bound (any contact, with particles or walls), then the plugins'.
     let rayleigh = StepBound { dt: spawned.rayleigh_dt, what: "Rayleigh", particle: None };

@@ -179,6 +179,26 @@ pub enum WallShape {
 }
 
 impl WallShape {
+    /// Triangles to draw the wall at `offset` from its initial place (recordings, dumps).
+    /// A plane has no edges: it is drawn as a square of half side `half_size` centred on the
+    /// projection of `centre` (the middle of the particles), so it lies under the action.
+    pub fn triangles(&self, offset: DVec3, centre: DVec3, half_size: f64) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+        let square = vec![[0, 1, 2], [0, 2, 3]];
+        match self {
+            WallShape::Plane { point, normal } => {
+                let e1 = normal.any_orthonormal_vector() * half_size;
+                let e2 = normal.cross(e1.normalize()) * half_size;
+                let c = centre - (centre - *point).dot(*normal) * *normal + offset;
+                (vec![c - e1 - e2, c + e1 - e2, c + e1 + e2, c - e1 + e2], square)
+            }
+            WallShape::Rectangle { origin, u, v } => {
+                let o = *origin + offset;
+                (vec![o, o + *u, o + *u + *v, o + *v], square)
+            }
+            WallShape::Mesh(mesh) => (mesh.vertices.iter().map(|v| *v + offset).collect(), mesh.triangles.clone()),
+        }
+    }
+
     /// Number of contact elements (triangles for a mesh, 1 otherwise).
     pub fn element_count(&self) -> usize {
         match self {

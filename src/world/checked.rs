@@ -83,6 +83,15 @@ pub fn non_negative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     }
 }
 
+/// A list of finite numbers ≥ 0 (times of a run; the error names the entry).
+pub fn non_negative_list<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+    let list = Vec::<f64>::deserialize(d)?;
+    match list.iter().position(|v| !(*v >= 0.0 && v.is_finite())) {
+        None => Ok(list),
+        Some(k) => Err(serde::de::Error::custom(format!("entry {} of the list is {}: expected a number ≥ 0", k + 1, list[k]))),
+    }
+}
+
 /// A number in [0, 1].
 pub fn unit_interval<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;

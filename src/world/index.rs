@@ -35,6 +35,17 @@ pub struct ParticleSummary {
     pub hi: DVec3,
 }
 
+impl ParticleSummary {
+    /// Where an infinite plane is drawn: a square centred under the middle of the initial
+    /// centres, its half side their largest extent (at least 1 m).
+    pub fn plane_square(&self) -> (DVec3, f64) {
+        if !self.lo.x.is_finite() {
+            return (DVec3::ZERO, 1.0);
+        }
+        (0.5 * (self.lo + self.hi), (self.hi - self.lo).max_element().max(1.0))
+    }
+}
+
 impl Default for ParticleSummary {
     fn default() -> Self {
         ParticleSummary { count: 0, r_min: f64::INFINITY, r_max: 0.0, lo: DVec3::INFINITY, hi: DVec3::NEG_INFINITY }

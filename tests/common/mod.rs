@@ -9,6 +9,14 @@ use std::process::Command;
 
 pub mod xiao2019_quick;
 
+/// A fresh, empty folder `flexdem-<name>` in the temporary directory.
+pub fn fresh_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("flexdem-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 /// Resolves scenario text; panics with the located error if it is invalid.
 pub fn scene(ron: &str) -> Scene {
     Scene::from_str("test.ron", ron, Path::new(".")).unwrap_or_else(|e| panic!("{e}"))
