@@ -82,3 +82,23 @@ fn estimate_reads_its_inputs_from_a_run() {
     assert_eq!(out.status.code(), Some(2));
     assert!(err.contains("no column barrier_normal_force_N") && !err.contains("panicked"), "{err}");
 }
+
+/// `--angles` takes the comma-separated form its help shows; a vertical smooth wall with a
+/// horizontal backfill gives Rankine's k_ac = (1 − sin φ)/(1 + sin φ) = 1/3 at φ = 30°.
+/// Before, clap wanted four separate words and refused `30,0,0,0`.
+#[test]
+fn estimate_takes_the_rankine_angles_as_its_help_writes_them() {
+    let run = |angles: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_flexdem"))
+            .args(["estimate", "--velocity", "4.2", "--depth", "1.15", "--width", "13.5", "--rankine", "active", "--angles", angles])
+            .output()
+            .unwrap()
+    };
+    let out = run("30,0,0,0");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("k = 0.3333"), "{stdout}");
+    let out = run("30,0,0");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("four angles"));
+}

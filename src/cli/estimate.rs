@@ -42,7 +42,7 @@ pub struct EstimateArgs {
     #[arg(long)]
     rankine: Option<String>,
     /// Rankine angles φ, α, δ, β in degrees, e.g. 35,0,20,0.
-    #[arg(long, value_delimiter = ',', num_args = 4)]
+    #[arg(long, value_delimiter = ',')]
     angles: Option<Vec<f64>>,
     /// C_D = a Fr^−n: a (Hübl & Holzinger: 5).
     #[arg(long, default_value_t = 9.0)]
@@ -66,6 +66,10 @@ pub fn estimate(args: &EstimateArgs) -> ExitCode {
     let g = 9.81;
     let k = match (args.rankine.as_deref(), &args.angles) {
         (None, _) => EarthPressure::Coefficient(args.k),
+        (Some(_), Some(v)) if v.len() != 4 => {
+            eprintln!("error: --angles takes four angles φ,α,δ,β in degrees (e.g. 35,0,20,0), found {}", v.len());
+            return ExitCode::from(2);
+        }
         (Some(kind), Some(v)) if kind == "active" || kind == "passive" => {
             let r = RankineAngles { phi: v[0], alpha: v[1], delta: v[2], beta: v[3] };
             if kind == "active" { EarthPressure::Active(r) } else { EarthPressure::Passive(r) }
