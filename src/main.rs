@@ -29,8 +29,11 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
         /// Run only this many steps instead of the whole duration.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "until")]
         steps: Option<u64>,
+        /// Stop at this simulated time, s, instead of the scenario's duration.
+        #[arg(long)]
+        until: Option<f64>,
     },
     /// Error against run time: run a sweep file's settings (time step, stiffness, skin) and
     /// report each observable's error, the wall time and the cheapest setting within tolerance.
@@ -138,10 +141,18 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Check { .. } => cli::check::check(&scene),
         Command::Calibrate { .. } | Command::Estimate { .. } | Command::Plot { .. } | Command::Sweep { .. } => unreachable!("handled above"),
-        Command::Run { out, threads, steps, .. } => {
+        Command::Run { out, threads, steps, until, .. } => {
             if let Some(out) = out {
                 scene.out_dir = out;
             }
+            let steps = match until {
+                None => steps,
+                Some(t) if t > 0.0 && t <= scene.duration => Some((t / scene.dt).round() as u64),
+                Some(t) => {
+                    eprintln!("error: --until {t} s: give a time after 0 and up to the scenario's duration ({} s; raise solver.duration to run longer)", scene.duration);
+                    return ExitCode::from(2);
+                }
+            };
             let threads = threads.unwrap_or(scene.threads);
             // More workers than a few per core only cost time (100,000 took minutes to start).
             let cores = std::thread::available_parallelism().map_or(1, |n| n.get());

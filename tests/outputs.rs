@@ -139,3 +139,21 @@ fn the_series_start_at_t0_and_a_run_shorter_than_an_interval_writes_its_first_an
     let expected = 8.0 * 0.5 * m * 1.0;
     assert!((csv.rows[0][kinetic] / expected - 1.0).abs() < 1e-9, "E_k(0) = {} J, expected {expected} J", csv.rows[0][kinetic]);
 }
+
+/// `run --until T` stops at the simulated time T (the series end there, the progress lines
+/// say t / T), and a T past the scenario's duration is refused before anything runs.
+#[test]
+fn run_until_stops_at_the_given_time() {
+    let dir = common::fresh_dir("outputs-until");
+    let scene = write_scenario(&dir, &scenario(0.01, "Csv(file: \"series.csv\", interval: 0.001)"));
+    let out = dir.join("run");
+    let (code, stderr) = common::flexdem(&["run", &scene, "--out", out.to_str().unwrap(), "--until", "0.004"]);
+    assert_eq!(code, 0, "{stderr}");
+    let csv = SeriesCsv::read(&out.join("series.csv")).unwrap();
+    let last = csv.rows.last().unwrap()[0];
+    assert!((last - 0.004).abs() < 1e-12, "the series end at 0.004 s: {last}");
+    assert!(stderr.contains("100 %  t = 4.0000e-3 / 4.0000e-3 s"), "{stderr}");
+    let (code, stderr) = common::flexdem(&["run", &scene, "--out", out.to_str().unwrap(), "--until", "0.02"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--until 0.02 s") && stderr.contains("duration (0.01 s"), "{stderr}");
+}

@@ -31,26 +31,30 @@ pub fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
         rayon::current_num_threads(),
         scene.out_dir.display()
     );
+    let end_time = total as f64 * scene.dt;
     let bar = ProgressBar::new(total);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} steps  t = {msg}  {per_sec}  ETA {eta}")
-            .expect("valid template"),
-    );
+    bar.set_style(ProgressStyle::with_template("{bar:24} {percent:>3}%  t = {msg}  ETA {eta}").expect("valid template"));
     let every = (total / 500).max(1);
-    // Without a terminal (a log file, CI) the bar is hidden: print a line every 5 % instead.
-    let log_every = if bar.is_hidden() { (total / 20).max(1) } else { u64::MAX };
+    // Without a terminal (a log file, CI) the bar is hidden: a line every 5 % instead, with
+    // the kinetic energy and the contacts, so that a log shows how the run goes.
+    let segments: u64 = if bar.is_hidden() { 20 } else { 1 };
     let start = Instant::now();
-    let result = sim.run_steps(total, |clock| {
-        if clock.step % every == 0 {
-            bar.set_position(clock.step);
-            bar.set_message(format!("{:.4} s", clock.time));
+    let mut result = Ok(());
+    for k in 1..=segments {
+        let n = (k * total / segments).saturating_sub(sim.clock().step);
+        if result.is_err() || n == 0 {
+            continue;
         }
-        if clock.step % log_every == 0 {
-            let elapsed = start.elapsed().as_secs_f64();
-            let eta = elapsed * (total - clock.step) as f64 / clock.step as f64;
-            eprintln!("{:>3.0} %  t = {:.4} s  {:.0} s elapsed, about {:.0} s to go", 100.0 * clock.step as f64 / total as f64, clock.time, elapsed, eta);
+        result = sim.run_steps(n, |clock| {
+            if clock.step % every == 0 {
+                bar.set_position(clock.step);
+                bar.set_message(format!("{} / {} s", seconds(clock.time, end_time), seconds(end_time, end_time)));
+            }
+        });
+        if bar.is_hidden() && result.is_ok() {
+            eprintln!("{}", progress_line(&mut sim, total, end_time, start.elapsed().as_secs_f64()));
         }
-    });
+    }
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     let clock = sim.clock();
@@ -89,8 +93,7 @@ pub fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
     println!(
         "done: {} steps to t = {} s in {:.2} s wall time, {:.3e} particle-steps/s",
         clock.step,
-        // A verification impact lasts microseconds: "0.0000 s" would hide it.
-        if clock.time < 0.01 { format!("{:.4e}", clock.time) } else { format!("{:.4}", clock.time) },
+        seconds(clock.time, clock.time),
         wall,
         n * clock.step as f64 / wall
     );
@@ -101,4 +104,26 @@ pub fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
         println!("{line}");
     }
     ExitCode::SUCCESS
+}
+
+/// `  35 %  t = 0.2100 / 0.6000 s  10 s, 18 s to go  E_k 1.23e3 J  340 contacts` (< 80 columns).
+fn progress_line(sim: &mut Simulation, total: u64, end_time: f64, elapsed: f64) -> String {
+    let clock = sim.clock();
+    let g = flexdem::diagnostics::global_sample(&mut sim.world);
+    let to_go = elapsed * (total - clock.step) as f64 / clock.step.max(1) as f64;
+    format!(
+        "{:>3.0} %  t = {} / {} s  {elapsed:.0} s, {to_go:.0} s to go  E_k {:.3e} J  {} contacts",
+        100.0 * clock.step as f64 / total as f64,
+        seconds(clock.time, end_time),
+        seconds(end_time, end_time),
+        g.kinetic_translational + g.kinetic_rotational,
+        g.contacts + g.wall_contacts
+    )
+}
+
+/// A time of a run that ends at `end`, s: four decimals, or four digits in exponent form
+/// when the run is shorter than 0.01 s (a verification impact lasts microseconds: "0.0000"
+/// would hide it).
+fn seconds(t: f64, end: f64) -> String {
+    if end < 0.01 { format!("{t:.4e}") } else { format!("{t:.4}") }
 }
