@@ -8,25 +8,43 @@ use rerun::external::re_log_encoding::DecoderApp;
 use rerun::log::{Chunk, LogMsg};
 use std::collections::BTreeMap;
 
-/// Rows per entity path and, for `world/particles`, the number of points of each row.
-fn contents(path: &std::path::Path) -> (BTreeMap<String, usize>, Vec<usize>, Vec<f64>) {
+/// What a recording holds.
+struct Contents {
+    /// Rows per entity path.
+    rows: BTreeMap<String, usize>,
+    /// Points of each `world/particles` row.
+    points: Vec<usize>,
+    /// The series of the total translational kinetic energy.
+    ke: Vec<f64>,
+    /// The blueprint's chunks and the particles' chunks, as printed tables.
+    blueprint: String,
+    particles: String,
+}
+
+fn contents(path: &std::path::Path) -> Contents {
     let reader = std::io::BufReader::new(std::fs::File::open(path).unwrap());
     let (mut rows, mut points, mut ke) = (BTreeMap::new(), Vec::new(), Vec::new());
+    let (mut blueprint, mut particles) = (String::new(), String::new());
     let positions = rerun::Points3D::descriptor_positions().component;
     let scalars = rerun::Scalars::descriptor_scalars().component;
     for msg in DecoderApp::decode_eager(reader).unwrap() {
-        let LogMsg::ArrowMsg(_, arrow) = msg.unwrap() else { continue };
+        let LogMsg::ArrowMsg(store, arrow) = msg.unwrap() else { continue };
         let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
         let entity = chunk.entity_path().to_string();
+        if store.kind() == rerun::StoreKind::Blueprint {
+            blueprint.push_str(&format!("{entity}\n{chunk}\n"));
+            continue;
+        }
         *rows.entry(entity.clone()).or_insert(0) += chunk.num_rows();
         if entity == "/world/particles" {
+            particles.push_str(&format!("{chunk}\n"));
             points.extend(chunk.iter_slices::<[f32; 3]>(positions).map(|s| s.len()));
         }
         if entity == "/series/kinetic_translational_J" {
             ke.extend(chunk.iter_slices::<f64>(scalars).flat_map(|s| s.to_vec()));
         }
     }
-    (rows, points, ke)
+    Contents { rows, points, ke, blueprint, particles }
 }
 
 #[test]
@@ -54,10 +72,17 @@ fn recording_holds_particles_bonds_walls_and_series() {
         let steps = sim.total_steps;
         sim.run_steps(steps, |_| {}).unwrap();
     } // dropping the simulation finalises the file
-    let (rows, points, ke) = contents(&dir.join("run.rrd"));
+    let Contents { rows, points, ke, blueprint, particles } = contents(&dir.join("run.rrd"));
     println!("{rows:?}");
     let frames = 11; // t = 0, then 0.01 s at 1e-3 s
-    assert_eq!(rows.get("/world/particles"), Some(&frames));
+    assert_eq!(rows.get("/world/particles"), Some(&(frames + 1)), "a row per frame and the static annotation context");
+    for component in ["speed_m_per_s", "force_N", "component: id", "class_ids", "AnnotationContext"] {
+        assert!(particles.contains(component), "the particles carry {component} (hover, legend):\n{particles}");
+    }
+    // The layout opens on simulated time, playing the 0.01 s run in a minute, panels collapsed.
+    assert!(blueprint.contains("/time_panel") && blueprint.contains("sim_time"), "{blueprint}");
+    assert!(blueprint.contains("0.00016666"), "playback speed 0.01 s / 60 s:\n{blueprint}");
+    assert!(blueprint.contains("/blueprint_panel") && blueprint.contains("/selection_panel"));
     assert_eq!(points, vec![11 + 3; frames], "every particle in every frame");
     assert_eq!(rows.get("/world/bonds"), Some(&frames));
     assert!(rows.contains_key("/world/walls/floor"), "the floor is recorded");

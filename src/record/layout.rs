@@ -1,33 +1,89 @@
-//! The viewer layout sent with a recording (a Rerun blueprint): the 3D scene on the left,
-//! the series on the right, one tab per group of columns sharing a prefix and a unit (e.g.
-//! `debris` in J: both kinetic energies), so that no plot mixes units.
+//! The viewer layout sent with a recording (a Rerun blueprint), so that it opens on the
+//! action: the 3D scene on the left, the series on the right in tabs, the structure's force
+//! first; the simulated-time timeline playing the whole run in about a minute; the side
+//! panels collapsed.
+//!
+//! Tabs group the columns sharing a prefix and a unit (`debris energy (J)`: both kinetic
+//! energies), so that no plot mixes units. Coordinates (`mesh_max_tension_x_m`) and event
+//! times (`debris_impact_time_s`) stay in the recording but get no tab: as curves they say
+//! nothing.
 
 use crate::diagnostics::Column;
-use rerun::blueprint::{Blueprint, BlueprintActivation, Horizontal, Spatial3DView, Tabs, TimeSeriesView};
+use rerun::blueprint::components::{LoopMode, PanelState, PlayState};
+use rerun::blueprint::{Blueprint, BlueprintActivation, BlueprintPanel, Horizontal, SelectionPanel, Spatial3DView, Tabs, TimePanel, TimeSeriesView};
 
-/// Columns grouped by (prefix before the first `_`, unit), in order of first appearance.
+/// Seconds of viewing the whole run takes at the recording's playback speed.
+pub const VIEWING_SECONDS: f64 = 60.0;
+
+/// A column drawn as a curve: not a coordinate, not an event time.
+fn plotted(c: &Column) -> bool {
+    let coordinate = c.unit == "m" && ["_x", "_y", "_z"].iter().any(|axis| c.name.ends_with(axis));
+    !coordinate && c.unit != "s"
+}
+
+/// Tab title of a column: its prefix, what it measures, the unit (`net force (N)`,
+/// `Cab5 tension (N)`).
+fn title(c: &Column) -> String {
+    let prefix = c.name.split('_').next().unwrap_or(&c.name);
+    let (what, shown) = match &*c.unit {
+        "N" if c.name.contains("tension") => ("tension", "N"),
+        "N" => ("force", "N"),
+        "J" => ("energy", "J"),
+        "m_per_s" => ("speed", "m/s"),
+        "m2" => ("area", "m²"),
+        "kg" => ("mass", "kg"),
+        "" => return prefix.to_owned(),
+        other => return format!("{prefix} ({other})"),
+    };
+    format!("{prefix} {what} ({shown})")
+}
+
+/// Plotted columns grouped by title (prefix before the first `_` and unit), in order of
+/// first appearance, then the structures' forces first (a `Force` diagnostic's normal force),
+/// then cable and mesh tensions, then the rest.
 fn groups(columns: &[Column]) -> Vec<(String, Vec<String>)> {
     let mut out: Vec<(String, Vec<String>)> = Vec::new();
-    for c in columns {
-        let prefix = c.name.split('_').next().unwrap_or(&c.name);
-        let title = if c.unit.is_empty() { prefix.to_owned() } else { format!("{prefix} ({})", c.unit) };
+    for c in columns.iter().filter(|c| plotted(c)) {
+        let title = title(c);
         match out.iter_mut().find(|(t, _)| *t == title) {
             Some((_, headers)) => headers.push(c.header()),
             None => out.push((title, vec![c.header()])),
         }
     }
+    let rank = |headers: &[String]| {
+        if headers.iter().any(|h| h.contains("_normal_force")) {
+            0
+        } else if headers.iter().any(|h| h.contains("_max_tension")) && !headers.iter().any(|h| h.starts_with("max_bond")) {
+            1
+        } else {
+            2
+        }
+    };
+    out.sort_by_key(|(_, headers)| rank(headers));
     out
 }
 
-/// Sends the layout for a recording whose series are `columns` (time excluded).
-pub fn send_layout(rec: &rerun::RecordingStream, columns: &[Column]) -> rerun::RecordingStreamResult<()> {
+/// Sends the layout for a recording of a run lasting `duration` s whose series are
+/// `columns` (time excluded).
+pub fn send_layout(rec: &rerun::RecordingStream, columns: &[Column], duration: f64) -> rerun::RecordingStreamResult<()> {
     let scene = Spatial3DView::new("scene").with_origin("/world");
     let tabs: Vec<rerun::blueprint::ContainerLike> = groups(columns)
         .into_iter()
         .map(|(title, headers)| TimeSeriesView::new(title).with_origin("/series").with_contents(headers.iter().map(|h| format!("+ /series/{h}"))).into())
         .collect();
     let root = if tabs.is_empty() { Horizontal::new([scene.into()]) } else { Horizontal::new([scene.into(), Tabs::new(tabs).into()]).with_column_shares([3.0, 2.0]) };
-    Blueprint::new(root).send(rec, BlueprintActivation::default())
+    // Collapsed: the play controls and the time slider, without the streams list.
+    let time = TimePanel::new()
+        .with_state(PanelState::Collapsed)
+        .with_timeline("sim_time")
+        .with_playback_speed(duration / VIEWING_SECONDS)
+        .with_play_state(PlayState::Playing)
+        .with_loop_mode(LoopMode::All);
+    Blueprint::new(root)
+        .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+        .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+        .with_time_panel(time)
+        .send(rec, BlueprintActivation::default())
 }
 
 #[cfg(test)]
@@ -35,12 +91,22 @@ mod tests {
     use super::*;
 
     #[test]
-    fn series_are_grouped_by_prefix_and_unit() {
-        let c = [Column::new("debris_kinetic_translational", "J"), Column::new("debris_W_k", ""), Column::new("debris_kinetic_rotational", "J"), Column::new("contacts", "")];
+    fn tabs_group_by_prefix_and_unit_put_the_structure_force_first_and_leave_out_coordinates() {
+        let c = [
+            Column::new("debris_kinetic_translational", "J"),
+            Column::new("debris_W_k", ""),
+            Column::new("debris_impact_time", "s"),
+            Column::new("debris_kinetic_rotational", "J"),
+            Column::new("mesh_max_tension", "N"),
+            Column::new("mesh_max_tension_x", "m"),
+            Column::new("net_force", "N"),
+            Column::new("net_normal_force", "N"),
+            Column::new("contacts", ""),
+        ];
         let g = groups(&c);
-        assert_eq!(g.len(), 3);
-        assert_eq!(g[0], ("debris (J)".to_owned(), vec!["debris_kinetic_translational_J".to_owned(), "debris_kinetic_rotational_J".to_owned()]));
-        assert_eq!(g[1].0, "debris");
-        assert_eq!(g[2].0, "contacts");
+        let titles: Vec<&str> = g.iter().map(|(t, _)| t.as_str()).collect();
+        assert_eq!(titles, ["net force (N)", "mesh tension (N)", "debris energy (J)", "debris", "contacts"]);
+        assert_eq!(g[2].1, ["debris_kinetic_translational_J", "debris_kinetic_rotational_J"]);
+        assert_eq!(g[1].1, ["mesh_max_tension_N"], "the coordinates of the largest tension get no tab");
     }
 }

@@ -3,8 +3,10 @@
 //! `Rrd` output (and the crate's `record` feature is on, as by default).
 //!
 //! What a frame holds:
-//! - `world/particles`: points with their radii, coloured by speed (blue at rest → red at
-//!   `max_speed`, or at the frame's largest speed);
+//! - `world/particles`: points with their radii, coloured by speed on viridis (dark purple
+//!   at rest → yellow at `max_speed`, or at the frame's largest speed; the range in
+//!   `legend/speed`), their group as class (named by a static annotation context), id,
+//!   speed and force as extra components (shown on hover);
 //! - `world/bonds`: one line per intact bond, coloured by tension (grey unloaded → red at
 //!   `max_tension`, or at the frame's largest; compressed bonds blue); broken bonds are removed from the lines
 //!   and shown as yellow points at their centre in `world/broken_bonds`;
@@ -75,16 +77,27 @@ fn log_frame(world: &mut World) -> rerun::RecordingStreamResult<()> {
     rec.set_time_sequence("step", clock.step as i64);
     rec.set_duration_secs("sim_time", clock.time);
 
-    let mut q = world.query_filtered::<(&Position, &Velocity, &Radius), With<Particle>>();
-    let (mut points, mut radii, mut speeds) = (Vec::new(), Vec::new(), Vec::new());
-    for (x, v, r) in q.iter(world) {
+    let mut q = world.query_filtered::<(&ParticleId, &GroupIndex, &Position, &Velocity, &Force, &Radius), With<Particle>>();
+    let (mut ids, mut groups, mut points, mut radii, mut speeds, mut forces) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for (id, g, x, v, f, r) in q.iter(world) {
+        ids.push(id.0);
+        groups.push(g.0);
         points.push(to_f32(x.0));
         radii.push(r.0 as f32);
         speeds.push(v.0.length());
+        forces.push(f.0.length());
     }
     let top = max_speed.unwrap_or_else(|| speeds.iter().copied().fold(0.0, f64::max));
     let colors: Vec<rerun::Color> = speeds.iter().map(|s| colors::speed(*s, top)).collect();
-    rec.log("world/particles", &rerun::Points3D::new(points.clone()).with_radii(radii).with_colors(colors))?;
+    // The group is the class (its name shows on hover, from the annotation context); id,
+    // speed and force ride along as extra components, one value per point.
+    let points3d = rerun::Points3D::new(points.clone()).with_radii(radii).with_colors(colors).with_class_ids(groups);
+    let extra = rerun::AnyValues::default()
+        .with_component_from_data("id", std::sync::Arc::new(rerun::external::arrow::array::UInt32Array::from(ids)))
+        .with_component_from_data("speed_m_per_s", std::sync::Arc::new(rerun::external::arrow::array::Float64Array::from(speeds)))
+        .with_component_from_data("force_N", std::sync::Arc::new(rerun::external::arrow::array::Float64Array::from(forces)));
+    rec.log("world/particles", &[&points3d as &dyn rerun::AsComponents, &extra])?;
+    rec.log("legend/speed", &rerun::TextDocument::new(format!("particles: speed on viridis, from 0 (dark purple) to {top:.3} m/s (yellow){}", if max_speed.is_some() { "" } else { ", the frame's fastest" })))?;
 
     if world.contains_resource::<crate::bond::BondTypes>() {
         let mut bonds = world.query::<(&Bond, &BondState)>();
@@ -201,10 +214,14 @@ impl Plugin for RecordPlugin {
                 .map(|(n, u)| crate::diagnostics::Column::new(n, u))
                 .to_vec(),
         };
-        layout::send_layout(&rec, &columns).map_err(|e| format!("cannot write the viewer layout: {e}"))?;
+        layout::send_layout(&rec, &columns, ctx.steps as f64 * ctx.dt).map_err(|e| format!("cannot write the viewer layout: {e}"))?;
         let plane_square = ctx.index.particles.plane_square();
         let dt = ctx.dt;
         let interval_steps = ((interval / dt).round() as u64).max(1);
+        // Group names on hover, their colours for a view that colours by class.
+        let classes: Vec<rerun::datatypes::ClassDescription> =
+            ctx.index.groups.iter().enumerate().map(|(k, name)| (k as u16, name.as_str(), colors::group(k)).into()).collect();
+        rec.log_static("world/particles", &rerun::AnnotationContext::new(classes)).map_err(|e| e.to_string())?;
         // The wall plugin, built before this one, has spawned the walls.
         log_walls(&rec, world, plane_square, false).map_err(|e| format!("cannot record the walls: {e}"))?;
         let path = ctx.out_dir.join(&self.path);
