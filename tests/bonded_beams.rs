@@ -1,4 +1,4 @@
-//! Bonded chains against beam theory (PHYSICS.md §5): the fixed-free axial chain's
+//! Bonded chains against beam theory (docs/physics.md §8): the fixed-free axial chain's
 //! natural frequencies, and a cantilever's tip deflection and first bending frequency.
 //!
 //! Spheres R = 0.01 m are spaced 2.02 R, so neighbours never touch and only the bonds act

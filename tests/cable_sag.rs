@@ -1,5 +1,5 @@
 //! A cable held at both ends with no pretension, loaded at mid-span, follows the cubic
-//! load–sag law P ≈ 8 E A w³ / L³ (PHYSICS.md §5).
+//! load–sag law P ≈ 8 E A w³ / L³ (docs/physics.md §8).
 //!
 //! A bonded chain also resists bending: near the clamped ends and the load, over a length
 //! l = √(EI/T) = (R_B/2)/√ε, the cable is stiffened, roughly by (1 − 2 l/L)^−3. A cable-like

@@ -1,4 +1,4 @@
-//! Chung & Ooi (2011), Granular Matter 13:643–656, benchmark tests 1–4 (PHYSICS.md §4).
+//! Chung & Ooi (2011), Granular Matter 13:643–656, benchmark tests 1–4 (docs/physics.md §8).
 //!
 //! Every impact is resolved with at least ~300 steps per contact (dt = 1 % of the Rayleigh
 //! step), so the integration error of peak force, overlap and duration is below 0.3 %;
@@ -91,7 +91,7 @@ fn test3_restitution_unclipped_equals_input() {
 
 #[test]
 fn test3_restitution_clipped_matches_the_integrated_law() {
-    // With the total normal force clipped at zero, the rebound is livelier (PHYSICS.md §1).
+    // With the total normal force clipped at zero, the rebound is livelier (docs/physics.md §1).
     for (e_in, expected) in [(0.1, 0.2527), (0.3, 0.3971), (0.5, 0.5503), (0.7, 0.7182), (0.9, 0.9020)] {
         let e_out = restitution(3.8e11, 0.23, 4000.0, e_in, "Clipped");
         println!("clipped: e_in {e_in} → e_out {e_out:.4} (expected {expected})");
@@ -112,7 +112,7 @@ fn test4_oblique_impact_tangential_restitution() {
         sum += e_t_paper;
         println!("θ {theta:>4}°: e_t {e_t:.4} (paper {e_t_paper}), ω' {:.2} rad/s", res.w_after.y);
         if theta > 32.5 {
-            // Gross sliding: closed forms (PHYSICS.md §4). ω' is about +y for motion along +x.
+            // Gross sliding: closed forms (docs/physics.md §8). ω' is about +y for motion along +x.
             let e_t_slide = 1.0 - mu * (1.0 + e) / theta.to_radians().tan();
             let w_slide = 2.5 * mu * (1.0 + e) * v_n / r;
             assert!((e_t - e_t_slide).abs() < 5e-3, "θ {theta}: e_t {e_t} vs sliding {e_t_slide}");
@@ -149,7 +149,7 @@ fn gross_sliding_at_low_restitution_takes_mu_times_the_normal_impulse() {
 
 #[test]
 fn the_total_force_limits_add_the_attractive_impulse_to_friction() {
-    // The default bounds friction by max(F_n, 0) of the total unclipped force: the
+    // `PositiveTotal` (the default before 2026-12-17) bounds friction by max(F_n, 0) of the total unclipped force: the
     // tangential impulse exceeds μ × the normal impulse by μ × the attractive part's
     // impulse, invisible at e = 0.98, 3.4 % at e = 0.5 and about 12 % at e = 0.15.
     // LAMMPS' and LIGGGHTS' μ|F_n| counts the attractive part twice over: twice the excess.

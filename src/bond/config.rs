@@ -3,7 +3,7 @@
 use crate::world::checked::{non_negative, positive, positive_opt};
 use serde::Deserialize;
 
-/// A parallel-bond type (PHYSICS.md §2).
+/// A parallel-bond type (docs/physics.md §3).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BondTypeSpec {

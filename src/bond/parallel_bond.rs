@@ -1,5 +1,5 @@
 //! The parallel bond of Potyondy & Cundall (2004) in EDEM's incremental form
-//! (PHYSICS.md §2). Plain functions on plain data.
+//! (docs/physics.md §3). Plain functions on plain data.
 //!
 //! Conventions: n is the unit vector from particle i to particle j; `f_n` is the normal
 //! force, compression positive; `f_t`, `m_n` (twist, about n) and `m_t` (bending) act on j,
@@ -90,7 +90,7 @@ pub struct BondAction {
     pub torque_on_j: DVec3,
 }
 
-/// One incremental update of the stored loads (PHYSICS.md §2):
+/// One incremental update of the stored loads (docs/physics.md §3):
 /// δF_n = −v_n S_n A δt, δF_t = −v_t S_t A δt, δM_n = −ω_n S_t J δt, δM_t = −ω_t S_n I δt,
 /// with the relative velocity taken at the bond centre. [`bond_action`] gives what the
 /// bond then exerts.

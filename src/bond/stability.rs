@@ -2,7 +2,7 @@
 
 use super::{BondParams, Section};
 
-/// Stiffness bound on the time step (PHYSICS.md §2): for each particle the bonds acting on
+/// Stiffness bound on the time step (docs/physics.md §3): for each particle the bonds acting on
 /// it give ω² = 2 Σk / m for the normal (S_n A) and tangential (3.5 S_t A, the rotation of a
 /// sphere doubling as its lever) modes and 2 Σk / I for bending (S_n I) and twist (S_t J);
 /// the factor 2 bounds the highest mode of a chain. Returns min 2/ω and the particle.

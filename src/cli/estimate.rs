@@ -44,10 +44,10 @@ pub struct EstimateArgs {
     /// Rankine angles φ, α, δ, β in degrees, e.g. 35,0,20,0.
     #[arg(long, value_delimiter = ',')]
     angles: Option<Vec<f64>>,
-    /// C_D = a Fr^−n: a (Hübl & Holzinger: 5).
+    /// C_D = a Fr^−n: a (Hübl & Holzinger's p = 5 ρ v^0.8 (g h)^0.6 is a = 10, n = 1.2).
     #[arg(long, default_value_t = 9.0)]
     a: f64,
-    /// C_D = a Fr^−n: n (Hübl & Holzinger: 0.8).
+    /// C_D = a Fr^−n: n.
     #[arg(long, default_value_t = 1.2)]
     n: f64,
     /// Dead-zone weight G, N (default 0, or the run's).

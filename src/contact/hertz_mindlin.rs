@@ -1,4 +1,4 @@
-//! The Hertz-Mindlin no-slip contact law, EDEM form (PHYSICS.md §1). Plain functions on
+//! The Hertz-Mindlin no-slip contact law, EDEM form (docs/physics.md §1). Plain functions on
 //! plain data: the particle–particle and particle–wall systems both call [`hertz_mindlin`].
 
 use crate::world::material::PairCoefficients;
@@ -35,7 +35,7 @@ pub struct ContactForce {
 /// Whether the total normal force may become attractive at the end of a damped contact.
 ///
 /// EDEM does not clip: then the rebound restitution equals the input e exactly. With
-/// clipping at zero, e_out is larger (0.1 → 0.2527, …, PHYSICS.md §1).
+/// clipping at zero, e_out is larger (0.1 → 0.2527, …, docs/physics.md §1).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
 pub enum NormalForceClip {
     /// Spring plus dashpot, unclipped (EDEM; e_out = e_in).

@@ -259,7 +259,7 @@ pub struct ContactConfig {
     /// The contact law's options (normal clip, sliding spring, friction limit).
     pub law: ContactLaw,
     /// EDEM's rolling friction is applied: each contact adds the constant directional
-    /// torque τ_i = −μ_r F_n R_i ω̂_i (PHYSICS.md §1), summed where the contact is evaluated
+    /// torque τ_i = −μ_r F_n R_i ω̂_i (docs/physics.md §1), summed where the contact is evaluated
     /// (one pass, no second walk over the neighbour list). On when some interaction has μ_r > 0.
     pub rolling: bool,
 }

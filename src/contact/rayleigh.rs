@@ -1,6 +1,6 @@
 //! Stability limits of the explicit integrator.
 
-/// Rayleigh time step of a sphere: Δt_R = π R √(ρ/G) / (0.1631 ν + 0.8766), s (PHYSICS.md §1).
+/// Rayleigh time step of a sphere: Δt_R = π R √(ρ/G) / (0.1631 ν + 0.8766), s (docs/physics.md §1).
 pub fn rayleigh_time_step(radius: f64, density: f64, shear_modulus: f64, poisson: f64) -> f64 {
     std::f64::consts::PI * radius * (density / shear_modulus).sqrt() / (0.1631 * poisson + 0.8766)
 }

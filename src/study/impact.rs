@@ -4,8 +4,9 @@
 //! - F_d = ½ ρ v² C_D A cos θ, C_D = a Fr^−n, Fr = v/√(g h) (dynamic pressure, eqs 8–9),
 //! - F_g = G sin(θ − δ₁) cos δ₂ / cos(δ₁ + δ₂) (weight of the dead zone, eq 10).
 //!
-//! The study uses a = 9, n = 1.2 (for 0.8 < Fr < 6) and k = 1; Hübl & Holzinger's
-//! p = 5 ρ v^0.8 (g h)^0.6 is a = 5, n = 0.8. Every coefficient is a field.
+//! The study uses a = 9, n = 1.2 (for 0.8 < Fr < 6) and k = 1. Hübl & Holzinger's
+//! p = 5 ρ v^0.8 (g h)^0.6 = 5 ρ v² Fr^−1.2 is, with the ½ of F_d, a = 10, n = 1.2.
+//! Every coefficient is a field.
 
 /// The earth-pressure coefficient k of F_p.
 #[derive(Clone, Copy, Debug, PartialEq)]

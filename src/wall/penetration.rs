@@ -185,7 +185,7 @@ impl WallPenetration {
     }
 }
 
-/// Hertz's largest overlap of a head-on impact at `v` (PHYSICS.md §4):
+/// Hertz's largest overlap of a head-on impact at `v` (docs/physics.md §8):
 /// δ = (15 m v² / (16 E* √R))^(2/5), m.
 pub fn hertz_impact_overlap(m: f64, v: f64, e_star: f64, r: f64) -> f64 {
     (15.0 * m * v * v / (16.0 * e_star * r.sqrt())).powf(0.4)
@@ -238,7 +238,7 @@ pub fn likely_cause(p: &Penetration, c: &CauseContext) -> String {
     }
     let e_needed = 15.0 * m * v * v / (16.0 * r.sqrt() * (c.stop * r).powf(2.5));
     format!(
-        "too soft for the speed: at E* = {e:.3e} Pa a head-on impact at {v:.3} m/s reaches δ = {:.2} r (Hertz, PHYSICS.md §4); to stay \
+        "too soft for the speed: at E* = {e:.3e} Pa a head-on impact at {v:.3} m/s reaches δ = {:.2} r (Hertz, docs/physics.md §8); to stay \
          within {} r it needs E* ≥ {e_needed:.3e} Pa (for like materials E ≈ 2 (1 − ν²) E*), or a slower impact",
         hertz_impact_overlap(m, v, e, r) / r,
         c.stop

@@ -6,7 +6,7 @@ use super::locate::{At, Source};
 use bevy_ecs::prelude::*;
 use serde::Deserialize;
 
-/// Elastic and mass properties of one material (PHYSICS.md §1).
+/// Elastic and mass properties of one material (docs/physics.md §1).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     /// Name used by the scenario.
@@ -44,7 +44,7 @@ pub struct InteractionProps {
     pub restitution: f64,
 }
 
-/// Precomputed Hertz-Mindlin coefficients of one material pair (PHYSICS.md §1).
+/// Precomputed Hertz-Mindlin coefficients of one material pair (docs/physics.md §1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PairCoefficients {
     /// Effective Young's modulus E*, Pa.

@@ -52,7 +52,7 @@ pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
-/// Hertz closed form (PHYSICS.md §4): (δ_max, F_max, t_c) for an impact at relative speed v.
+/// Hertz closed form (docs/physics.md §8): (δ_max, F_max, t_c) for an impact at relative speed v.
 pub fn hertz_impact(e_star: f64, r_star: f64, m_star: f64, v: f64) -> (f64, f64, f64) {
     let delta = (15.0 * m_star * v * v / (16.0 * e_star * r_star.sqrt())).powf(0.4);
     let force = 4.0 / 3.0 * e_star * r_star.sqrt() * delta.powf(1.5);
