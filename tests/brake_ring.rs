@@ -17,6 +17,11 @@ const K_H: f64 = 1.0e4; // hardening, N/m
 const STROKE: f64 = 0.03; // m
 
 fn rig() -> String {
+    rig_with("")
+}
+
+/// The rig; `extra` adds fields to the ring (e.g. a breaking force).
+fn rig_with(extra: &str) -> String {
     format!(
         "Scenario(
           name: \"brake_ring_rig\",
@@ -38,7 +43,7 @@ fn rig() -> String {
           ],
           dissipators: [
             (name: \"ring\", cable: \"cable\", end: First, anchor: (-0.5, 0, 0),
-             stiffness: 1e6, activation_force: {F_Y}, hardening: {K_H}, stroke: {STROKE}),
+             stiffness: 1e6, activation_force: {F_Y}, hardening: {K_H}, stroke: {STROKE}{extra}),
           ],
           outputs: [Csv(file: \"series.csv\", interval: 0.005, series: [Energy])],
         )"
@@ -92,6 +97,30 @@ fn cable_pulled_through_a_ring_follows_the_law_dissipates_its_integral_and_close
     let (slip_energy, input) = (last[col("energy_brake_slip_J")], last[col("energy_input_J")]);
     println!("ledger: worst closure {:.3e}, brake slip {slip_energy:.3} J, input {input:.3} J", worst_closure);
     assert_eq!(slip_energy, last[dissipated]);
+    assert!(worst_closure < 0.01, "the ledger does not close: {worst_closure:.3e}");
+}
+
+/// The ring, locked, ruptures at 3 kN: the ½ f²/k_e = 4.5 J its spring held leaves with it
+/// (neither kinetic nor dissipated by slip), booked as `brake_rupture`, so the ledger still
+/// closes. Before, that energy vanished from the held terms unbooked: the closure jumped.
+#[test]
+fn a_ring_that_ruptures_books_the_energy_it_held_and_the_ledger_still_closes() {
+    let mut scene = common::scene(&rig_with(", break_force: 3000"));
+    scene.out_dir = common::fresh_dir("brake-ring-rupture");
+    let mut sim = flexdem::Simulation::new(&scene).unwrap();
+    let steps = sim.total_steps;
+    sim.run_steps(steps, |_| {}).unwrap();
+    let table = sim.world.resource::<SeriesTable>();
+    let col = |name: &str| table.column(name).unwrap_or_else(|| panic!("no column {name}"));
+    let rows = &table.rows;
+    let last = rows.last().unwrap();
+    assert_eq!(last[col("ring_force_N")], 0.0, "the ring has ruptured");
+    let released = last[col("energy_brake_rupture_J")];
+    // The last intact step held ½ f²/k_e with f just under 3 kN (one step of 0.01 m/s pull).
+    assert!((released / 4.5 - 1.0).abs() < 0.01, "released {released} J, expected ≈ 4.5 J");
+    let rel = col("energy_closure_relative");
+    let worst_closure = rows.iter().map(|r| r[rel].abs()).fold(0.0, f64::max);
+    println!("rupture released {released:.4} J; worst closure {worst_closure:.3e}");
     assert!(worst_closure < 0.01, "the ledger does not close: {worst_closure:.3e}");
 }
 

@@ -40,6 +40,8 @@ pub struct Ring {
     pub state: BrakeRingState,
     /// What it did in the last step.
     pub last: BrakeRingForce,
+    /// Elastic energy its spring held when it ruptured (the last intact step's), J: lost.
+    pub released: f64,
 }
 
 /// The rings, updated every step.
@@ -54,7 +56,11 @@ pub fn apply_brake_rings(mut rings: ResMut<BrakeRings>, mut q: Query<(&Position,
     for ring in rings.0.iter_mut() {
         // A cable spawned later has no sphere yet.
         let Some(x_p) = x.get(ring.particle as usize) else { continue };
+        let (held, intact) = (ring.last.elastic_energy, !ring.state.broken);
         ring.last = brake_ring(&ring.params, &mut ring.state, x_p.0, ring.anchor);
+        if intact && ring.state.broken {
+            ring.released = held;
+        }
         force[ring.particle as usize].0 += ring.last.force_on_i;
     }
 }
@@ -106,6 +112,7 @@ impl DissipatorPlugin {
                 params,
                 state: BrakeRingState::new(rest_length),
                 last: BrakeRingForce::default(),
+                released: 0.0,
             });
         }
         Ok(Some(DissipatorPlugin { rings, bound }))
@@ -128,10 +135,14 @@ impl Plugin for DissipatorPlugin {
     fn build(&self, _ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
         world.insert_resource(BrakeRings(self.rings.clone()));
         schedule.add_systems(apply_brake_rings.in_set(PostForceSystems::Dissipators));
-        // Its energy terms: what the rings hold, what their slip has dissipated.
+        // Its energy terms: what the rings hold, what their slip has dissipated, and what
+        // rings that ruptured held then.
         let mut terms = world.resource_mut::<EnergyTerms>();
         terms.register("brake_elastic", Account::Held, |w| w.resource::<BrakeRings>().0.iter().map(|r| r.last.elastic_energy).sum());
         terms.register("brake_slip", Account::Lost, |w| w.resource::<BrakeRings>().0.iter().map(|r| r.state.dissipated).sum());
+        if self.rings.iter().any(|r| r.params.f_break.is_some()) {
+            terms.register("brake_rupture", Account::Lost, |w| w.resource::<BrakeRings>().0.iter().map(|r| r.released).sum());
+        }
         Ok(())
     }
 }
