@@ -63,12 +63,12 @@ fn tick(v: &f64) -> String {
 
 /// Writes a 900 × 560 PNG with the curves; the error says which file could not be written.
 pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve]) -> Result<(), String> {
-    draw(path, title, x_label, y_label, curves, &[], &tick, &tick, false)
+    draw(path, title, x_label, y_label, curves, &[], &tick, &tick, Markers::None)
 }
 
 /// [`line_plot`] with reference points (the axes take them in).
 pub fn line_plot_with_marks(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve], marks: &[Mark]) -> Result<(), String> {
-    draw(path, title, x_label, y_label, curves, marks, &tick, &tick, false)
+    draw(path, title, x_label, y_label, curves, marks, &tick, &tick, Markers::None)
 }
 
 /// [`line_plot`] on logarithmic axes, each point marked (positive values only: others are
@@ -79,17 +79,54 @@ pub fn log_log_plot(path: &Path, title: &str, x_label: &str, y_label: &str, curv
         .map(|c| Curve { label: c.label, points: c.points.iter().filter(|p| p.0 > 0.0 && p.1 > 0.0).map(|p| (p.0.log10(), p.1.log10())).collect() })
         .collect();
     let power = |v: &f64| format!("{:.1e}", 10f64.powf(*v));
-    draw(path, title, x_label, y_label, &logs, &[], &power, &power, true)
+    draw(path, title, x_label, y_label, &logs, &[], &power, &power, Markers::OnCurves)
+}
+
+/// Log-log scatter with each curve's front: every point as a marker, and a line through
+/// the points no cheaper point beats (the least y reached at each x or before; the least
+/// error a given run time buys, when points of several knobs mix).
+pub fn log_log_front_plot(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve]) -> Result<(), String> {
+    let log = |p: &(f64, f64)| (p.0.log10(), p.1.log10());
+    let mut scatter = Vec::new();
+    let fronts: Vec<Curve> = curves
+        .iter()
+        .map(|c| {
+            let mut points: Vec<(f64, f64)> = c.points.iter().filter(|p| p.0 > 0.0 && p.1 > 0.0).map(log).collect();
+            points.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let mut front: Vec<(f64, f64)> = Vec::new();
+            for p in &points {
+                if front.last().is_none_or(|f| p.1 < f.1) {
+                    front.push(*p);
+                }
+            }
+            scatter.push(points);
+            Curve { label: c.label, points: front }
+        })
+        .collect();
+    let power = |v: &f64| format!("{:.1e}", 10f64.powf(*v));
+    draw(path, title, x_label, y_label, &fronts, &[], &power, &power, Markers::Points(&scatter))
+}
+
+/// Where markers go.
+enum Markers<'a> {
+    /// Lines only.
+    None,
+    /// On every point of each curve.
+    OnCurves,
+    /// At these points, one list per curve (in its colour).
+    Points(&'a [Vec<(f64, f64)>]),
 }
 
 #[allow(clippy::too_many_arguments)]
-fn draw(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve], marks: &[Mark], x_tick: &dyn Fn(&f64) -> String, y_tick: &dyn Fn(&f64) -> String, markers: bool) -> Result<(), String> {
+fn draw(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve], marks: &[Mark], x_tick: &dyn Fn(&f64) -> String, y_tick: &dyn Fn(&f64) -> String, markers: Markers) -> Result<(), String> {
     register_font();
     let fail = |e: &dyn std::fmt::Display| format!("cannot draw {}: {e}", path.display());
     let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
-    let x = range(curves.iter().flat_map(|c| c.points.iter().map(|p| p.0)).chain(marks.iter().map(|m| m.x)));
-    let y = range(curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).chain(marks.iter().map(|m| m.y)));
+    let scattered: &[Vec<(f64, f64)>] = if let Markers::Points(p) = markers { p } else { &[] };
+    let all = || curves.iter().map(|c| &c.points).chain(scattered).flatten();
+    let x = range(all().map(|p| p.0).chain(marks.iter().map(|m| m.x)));
+    let y = range(all().map(|p| p.1).chain(marks.iter().map(|m| m.y)));
     let mut chart = ChartBuilder::on(&root)
         .caption(title, (FONT, 24))
         .margin(14)
@@ -114,9 +151,12 @@ fn draw(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve]
         if !curve.label.is_empty() {
             series.label(curve.label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
         }
-        if markers {
-            chart.draw_series(curve.points.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(|e| fail(&e))?;
-        }
+        let dots = match markers {
+            Markers::None => &[][..],
+            Markers::OnCurves => &curve.points[..],
+            Markers::Points(p) => p.get(k).map_or(&[][..], |v| &v[..]),
+        };
+        chart.draw_series(dots.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(|e| fail(&e))?;
     }
     for mark in marks {
         let series = chart.draw_series(std::iter::once(Cross::new((mark.x, mark.y), 8, BLACK.stroke_width(3)))).map_err(|e| fail(&e))?;
@@ -125,8 +165,11 @@ fn draw(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve]
         }
     }
     if curves.iter().any(|c| !c.label.is_empty()) || marks.iter().any(|m| !m.label.is_empty()) {
+        // Error plots fall to the right: their lower left corner is the empty one.
+        let corner = if matches!(markers, Markers::Points(_)) { SeriesLabelPosition::LowerLeft } else { SeriesLabelPosition::UpperRight };
         chart
             .configure_series_labels()
+            .position(corner)
             .label_font((FONT, 16))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)

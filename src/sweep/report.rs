@@ -211,7 +211,9 @@ pub fn recommendation(spec: &SweepSpec, report: &Report) -> String {
     }
 }
 
-/// Error (log) against wall time (log), one curve per observable; returns the file.
+/// Error (log) against wall time (log), one colour per observable: every setting as a
+/// dot, and a line along the least error reached for each wall time (with several knobs,
+/// settings in wall-time order are not one knob's refinement); returns the file.
 pub fn plot(spec: &SweepSpec, report: &Report, dir: &Path) -> Result<Option<PathBuf>, String> {
     let curves: Vec<(String, Vec<(f64, f64)>)> = spec
         .observables
@@ -229,6 +231,6 @@ pub fn plot(spec: &SweepSpec, report: &Report, dir: &Path) -> Result<Option<Path
     }
     let path = dir.join("error_vs_wall_time.png");
     let curves: Vec<crate::plot::Curve> = curves.iter().map(|(name, pts)| crate::plot::Curve { label: name, points: pts.clone() }).collect();
-    crate::plot::log_log_plot(&path, &format!("{}: error against run time", spec.name), "wall time (s)", "relative error", &curves)?;
+    crate::plot::log_log_front_plot(&path, &format!("{}: error against run time", spec.name), "wall time (s)", "relative error", &curves)?;
     Ok(Some(path))
 }
