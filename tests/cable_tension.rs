@@ -49,3 +49,28 @@ fn shipped_calibrated_scenario_is_what_calibrate_writes() {
     let text = tension_test_scenario(&t, &calibrate(&t), "cable_tension_calibrated");
     assert_eq!(std::fs::read_to_string("scenarios/cable_tension_calibrated.ron").unwrap(), text, "regenerate it with flexdem calibrate --write");
 }
+
+/// `calibrate` prints its bond type as a `bond_types` entry: pasted into a scenario it
+/// resolves, and the bonds it makes carry the calibrated strength (σ_c = F_b / π r²).
+#[test]
+fn calibrate_prints_a_bond_type_to_paste() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_flexdem"))
+        .args(["calibrate", "--diameter", "0.02", "--youngs-modulus", "1.55e10", "--break-force", "910.6e3", "--sphere-radius", "0.02"])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let entry = stdout.lines().find(|l| l.trim_start().starts_with("(name: \"cable\"")).unwrap_or_else(|| panic!("no bond_types entry in\n{stdout}"));
+    let scenario = format!(
+        "(name: \"paste\", solver: (dt: Fixed(1e-6), duration: 1e-5),
+          materials: [(name: \"steel\", density: 5500, shear_modulus: 3e10, poisson: 0.15)],
+          interactions: [(between: (\"steel\", \"steel\"), friction: 0.5, restitution: 0.1)],
+          bond_types: [{entry}],
+          generators: [(material: \"steel\", layout: Cable(points: [(0, 0, 0), (0.2, 0, 0)], radius: 0.02, bond: \"cable\"))])"
+    );
+    let scene = Scene::from_str("paste.ron", &scenario, Path::new(".")).unwrap_or_else(|e| panic!("{e}\n{entry}"));
+    let sim = Simulation::new(&scene).unwrap();
+    let types = sim.world.resource::<flexdem::bond::BondTypes>();
+    assert!(rel(types.params[0].sigma_c, 910.6e3 / (PI * 4e-4)) < 1e-6, "{:?}", types.params[0]);
+    assert!(rel(types.params[0].s_n, 9.6875e10) < 1e-6);
+}

@@ -16,6 +16,7 @@ pub fn calibrate(t: &flexdem::study::calibrate::CableTargets, write: Option<&std
     println!("S_t              {:.4e} N/m³   (S_n G/E)", b.s_t);
     println!("sigma_c          {:.4e} Pa     (F_b / A_B)", b.sigma_c);
     println!("tau_c            {:.4e} Pa", b.tau_c);
+    println!("\nto paste into a scenario's bond_types:\n    {},", b.bond_type_entry("cable"));
     let text = tension_test_scenario(t, &b, "cable_tension_calibrated");
     if let Some(path) = write {
         if let Err(e) = std::fs::write(path, &text) {

@@ -44,6 +44,16 @@ pub struct CalibratedBond {
     pub bond_radius: f64,
 }
 
+impl CalibratedBond {
+    /// The bond type as a `bond_types` entry of a scenario, named `name`.
+    pub fn bond_type_entry(&self, name: &str) -> String {
+        format!(
+            "(name: \"{name}\", s_n: {:.6e}, s_t: {:.6e}, sigma_c: {:.6e}, tau_c: {:.6e}, radius: Absolute({}))",
+            self.s_n, self.s_t, self.sigma_c, self.tau_c, self.bond_radius
+        )
+    }
+}
+
 /// The parameters (module formulas).
 pub fn calibrate(t: &CableTargets) -> CalibratedBond {
     let r = t.sphere_radius;
@@ -77,7 +87,7 @@ Scenario(
         (between: (\"cable\", \"fixed\"), friction: 0.6, rolling_friction: 0.2, restitution: 0.2),
     ],
     bond_types: [
-        (name: \"cable\", s_n: {sn:.6e}, s_t: {st:.6e}, sigma_c: {sc:.6e}, tau_c: {tc:.6e}, radius: Absolute({rb})),
+        {cable_bond},
         (name: \"clamp\", s_n: {sn5:.6e}, s_t: {st5:.6e}, radius: Absolute({rb})),
     ],
     auto_bonds: [(between: (\"fixed\", \"cable\"), contact_radius: {rc}, bond: \"clamp\")],
@@ -93,10 +103,7 @@ Scenario(
         e = t.youngs_modulus,
         f = t.break_force,
         nu = t.poisson,
-        sn = b.s_n,
-        st = b.s_t,
-        sc = b.sigma_c,
-        tc = b.tau_c,
+        cable_bond = b.bond_type_entry("cable"),
         sn5 = 5.0 * b.s_n,
         st5 = 5.0 * b.s_t,
         rb = b.bond_radius,

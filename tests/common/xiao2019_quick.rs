@@ -11,7 +11,7 @@ pub const DEBRIS_COUNT: f64 = 800.0;
 /// Their initial speed down the slope, m/s.
 pub const DEBRIS_SPEED: f64 = 6.0;
 
-/// The scenario file with the quick debris source, duration and no recording or plots.
+/// The scenario file with the quick debris source, duration and no recording, plots or dumps.
 pub fn quick_variant(file: &str) -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(file);
     let text = std::fs::read_to_string(&path).unwrap();
@@ -32,7 +32,8 @@ pub fn quick_variant(file: &str) -> Scene {
     );
     let text = replace(text, "        Plots(dir: \"plots\"),\n", "");
     let text = replace(text, "series: [\n", "series: [\n            Energy,\n");
-    let text = text.lines().filter(|l| !l.trim_start().starts_with("Rrd(")).collect::<Vec<_>>().join("\n");
+    let dropped = ["Rrd(", "Particles(", "Bonds("];
+    let text = text.lines().filter(|l| !dropped.iter().any(|d| l.trim_start().starts_with(d))).collect::<Vec<_>>().join("\n");
     let mut scene = Scene::from_str(file, &text, path.parent().unwrap()).unwrap_or_else(|e| panic!("{e}"));
     scene.out_dir = std::env::temp_dir().join(format!("flexdem-quick-{file}"));
     scene
