@@ -59,7 +59,7 @@ enum Command {
         /// Column header, e.g. barrier_normal_force_N.
         #[arg(long, default_value = "")]
         column: String,
-        /// Output PNG file.
+        /// Output file: PNG, or SVG for a `.svg` name.
         #[arg(long)]
         out: PathBuf,
         /// Divide the values by this (e.g. 1000 for kN).

@@ -117,11 +117,23 @@ enum Markers<'a> {
     Points(&'a [Vec<(f64, f64)>]),
 }
 
+/// Draws the figure into `path`: SVG for a `.svg` name, PNG otherwise (900 × 560).
 #[allow(clippy::too_many_arguments)]
 fn draw(path: &Path, title: &str, x_label: &str, y_label: &str, curves: &[Curve], marks: &[Mark], x_tick: &dyn Fn(&f64) -> String, y_tick: &dyn Fn(&f64) -> String, markers: Markers) -> Result<(), String> {
     register_font();
-    let fail = |e: &dyn std::fmt::Display| format!("cannot draw {}: {e}", path.display());
-    let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
+    let size = (900, 560);
+    let svg = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    let drawn = if svg {
+        render(SVGBackend::new(path, size).into_drawing_area(), title, x_label, y_label, curves, marks, x_tick, y_tick, markers)
+    } else {
+        render(BitMapBackend::new(path, size).into_drawing_area(), title, x_label, y_label, curves, marks, x_tick, y_tick, markers)
+    };
+    drawn.map_err(|e| format!("cannot draw {}: {e}", path.display()))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn render<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, title: &str, x_label: &str, y_label: &str, curves: &[Curve], marks: &[Mark], x_tick: &dyn Fn(&f64) -> String, y_tick: &dyn Fn(&f64) -> String, markers: Markers) -> Result<(), String> {
+    let fail = |e: &dyn std::fmt::Display| e.to_string();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let scattered: &[Vec<(f64, f64)>] = if let Markers::Points(p) = markers { p } else { &[] };
     let all = || curves.iter().map(|c| &c.points).chain(scattered).flatten();

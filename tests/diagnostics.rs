@@ -264,4 +264,14 @@ fn plot_command_compares_runs() {
     let (code, err) = common::flexdem(&["plot", "--column", "force_N", "--out", png.to_str().unwrap(), "--marker", "1.5;2500", a.to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(err.contains("expected TIME,VALUE[,LABEL]"), "{err}");
+    // SVG for a .svg name; an output folder that does not exist is named.
+    let svg = dir.join("f.svg");
+    let (code, err) = common::flexdem(&["plot", "--column", "force_N", "--out", svg.to_str().unwrap(), "--title", "net force", a.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.contains("net force"), "{}", &text[..200.min(text.len())]);
+    let missing = dir.join("no-such-folder").join("f.png");
+    let (code, err) = common::flexdem(&["plot", "--column", "force_N", "--out", missing.to_str().unwrap(), a.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("does not exist") && err.contains("no-such-folder"), "{err}");
 }

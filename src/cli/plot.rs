@@ -1,8 +1,12 @@
-//! `flexdem plot`: one column of several runs' series in one PNG.
+//! `flexdem plot`: one column of several runs' series in one PNG (or SVG).
 
 use std::process::ExitCode;
 
 pub fn plot(column: &str, out: &std::path::Path, scale: f64, label: Option<&str>, title: &str, markers: &[String], runs: &[String]) -> ExitCode {
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty() && !d.is_dir()) {
+        eprintln!("error: --out {}: the folder {} does not exist", out.display(), dir.display());
+        return ExitCode::from(2);
+    }
     let mut marks = Vec::new();
     for m in markers {
         let parts: Vec<&str> = m.splitn(3, ',').collect();
