@@ -126,3 +126,11 @@ fn a_closed_stdout_ends_a_print_only_command_quietly() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// A `Force` named "wall" (the natural name for a wall's force) would write `wall_contacts`,
+/// a scene-wide column: refused at its name. Before, `check` and `run` said only "two
+/// diagnostics write the series" with no place in the file.
+#[test]
+fn force_named_like_a_scene_wide_column() {
+    rejects("force_named_wall.ron", "6:69", "a Force named \"wall\" would write the column wall_contacts");
+}

@@ -42,6 +42,11 @@ def read(d):
 
 FS = [read(d) for d in flex_dirs if (d / "series.csv").exists()]
 RS = [read(d) for d in rigid_dirs if (d / "series.csv").exists()]
+if not FS and not RS:
+    missing = ", ".join(str(d / "series.csv") for d in flex_dirs + rigid_dirs)
+    sys.exit(f"error: no finished study run ({missing} not found): run the two scenes first "
+             "(flexdem run scenarios/xiao2019_rigid.ron, ~6 min; scenarios/xiao2019_flexible.ron, ~1 h) "
+             "or give their folders with --rigid DIR... --flexible DIR...")
 
 
 def peak(s, col):

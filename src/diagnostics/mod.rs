@@ -95,6 +95,12 @@ struct Global {
     span: Option<(u16, u16)>,
 }
 
+/// Every header the scene-wide series may write (with bonds and a span): a diagnostic's
+/// name must not make one of these (a `Force` named "wall" would write `wall_contacts`).
+pub fn global_headers() -> Vec<String> {
+    Global { bonds: true, span: Some((0, 0)) }.columns().iter().map(Column::header).collect()
+}
+
 impl Diagnostic for Global {
     fn name(&self) -> String {
         "global".to_owned()

@@ -145,9 +145,16 @@ fn check_series(series: &[SeriesSpec], o: usize, src: &Source) -> Result<(), Sce
             SeriesSpec::Energy => ("Energy", None),
         }
     };
+    let global = crate::diagnostics::global_headers();
     for (s, spec) in series.iter().enumerate() {
         if let SeriesSpec::Force { name, .. } = spec {
-            check_name(name, "series", src, &[At::Field("outputs"), At::Item(o), At::Field("series"), At::Item(s), At::Field("name")])?;
+            let at = [At::Field("outputs"), At::Item(o), At::Field("series"), At::Item(s), At::Field("name")];
+            check_name(name, "series", src, &at)?;
+            if let Some(clash) = ["force_N", "normal_force_N", "contacts", "loaded_area_m2"].iter().map(|c| format!("{name}_{c}")).find(|h| global.contains(h)) {
+                return Err(src
+                    .error_in(&at, format!("a Force named \"{name}\" would write the column {clash}, which the scene-wide series already has"))
+                    .with_hint("name the Force after its structure, e.g. \"barrier\""));
+            }
         }
         let k = key(spec);
         if series[..s].iter().any(|t| key(t) == k) {
