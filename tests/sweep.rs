@@ -315,3 +315,52 @@ fn predicted_dashpot_velocities_bring_a_damped_rebound_closer_at_practical_steps
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The rolling-friction knob scales every interaction's μ_r: a sphere rolling without slip
+/// on a plane decelerates at (5/7) μ_r g, so over 0.5 s its speed falls by 0.350 m/s at
+/// μ_r = 0.1, by 0.175 m/s at half of it, and not at all without (the plane's contact has
+/// no other loss while rolling: its restitution acts only on the normal motion).
+#[test]
+fn the_rolling_friction_knob_scales_the_deceleration_of_a_rolling_sphere() {
+    let dir = out_dir("rolling");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (mu_r, g, r, v0) = (0.1, 9.81, 0.01, 1.0);
+    let scenario = dir.join("roll.ron");
+    std::fs::write(
+        &scenario,
+        format!(
+            "(name: \"roll\", solver: (dt: RayleighFraction(0.2), duration: 0.55, gravity: (0, 0, -{g})),
+              materials: [(name: \"m\", density: 2500, youngs_modulus: 1e8, poisson: 0.25)],
+              interactions: [(between: (\"m\", \"m\"), friction: 0.5, rolling_friction: {mu_r}, restitution: 0.2)],
+              generators: [(name: \"ball\", material: \"m\", layout: List([(position: (0, 0, {z}), radius: {r}, velocity: ({v0}, 0, 0), angular_velocity: (0, {w}, 0))]))],
+              walls: [(material: \"m\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))],
+              outputs: [Csv(file: \"s.csv\", interval: 0.01, series: [Front(group: \"ball\", direction: (1, 0, 0))])])",
+            z = r * 0.9999,
+            w = v0 / r
+        ),
+    )
+    .unwrap();
+    let file = dir.join("rolling.ron");
+    std::fs::write(
+        &file,
+        format!(
+            "(name: \"rolling\", scenario: \"{}\", knobs: [RollingFrictionScale([1.0, 0.5, 0.0])],
+              observables: [(name: \"v_early\", column: \"ball_max_speed_m_per_s\", measure: At(0.05)),
+                            (name: \"v_late\", column: \"ball_max_speed_m_per_s\", measure: At(0.55))])",
+            scenario.display()
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (code, stderr) = flexdem(&["sweep", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--threads", "1"]);
+    assert_eq!(code, 0, "{stderr}");
+    let runs = runs(&out, &["v_early", "v_late"]);
+    for (s, scale) in [1.0, 0.5, 0.0].into_iter().enumerate() {
+        let run = runs.iter().find(|r| r.setting == s).unwrap();
+        let drop = run.observables[0].unwrap() - run.observables[1].unwrap();
+        let expected = 5.0 / 7.0 * scale * mu_r * g * 0.5;
+        println!("scale {scale}: speed drop {drop:.5} m/s over 0.5 s, expected {expected:.5}");
+        assert!((drop - expected).abs() < 0.02 * 0.35, "scale {scale}: drop {drop}, expected {expected}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

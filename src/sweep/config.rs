@@ -74,6 +74,9 @@ pub enum Knob {
     /// Which velocity the dashpots act with (`solver.dashpot_velocity`: `HalfStep` or
     /// `Predicted`).
     DashpotVelocity(Vec<DashpotVelocity>),
+    /// A factor on the rolling friction of every interaction (0 turns it off): tells what
+    /// of a result the rolling-friction model makes.
+    RollingFrictionScale(Vec<f64>),
 }
 
 impl Knob {
@@ -86,6 +89,7 @@ impl Knob {
             Knob::SlidingSpring(v) => v.len(),
             Knob::FrictionLimit(v) => v.len(),
             Knob::DashpotVelocity(v) => v.len(),
+            Knob::RollingFrictionScale(v) => v.len(),
         }
     }
 
@@ -103,6 +107,7 @@ impl Knob {
             Knob::SlidingSpring(_) => "sliding_spring",
             Knob::FrictionLimit(_) => "friction_limit",
             Knob::DashpotVelocity(_) => "dashpot_velocity",
+            Knob::RollingFrictionScale(_) => "rolling_friction_scale",
         }
     }
 
@@ -118,6 +123,7 @@ impl Knob {
             Knob::SlidingSpring(v) => format!("{:?}", v[k]),
             Knob::FrictionLimit(v) => format!("{:?}", v[k]),
             Knob::DashpotVelocity(v) => format!("{:?}", v[k]),
+            Knob::RollingFrictionScale(v) => format!("{}", v[k]),
         }
     }
 }
