@@ -27,6 +27,20 @@ times = collection.TimestepValues
 frame = min(times, key=lambda t: abs(t - time)) if times else 0.0
 blocks = [ExtractBlock(Input=collection, Selectors=[f"/Root/Block{k}"]) for k in (0, 1)]
 
+
+def coloured(display, where, array, preset, title, corner=None):
+    """Colours a display by an array with a preset and shows its colour bar."""
+    ColorBy(display, (where, array))
+    display.LookupTable = GetColorTransferFunction(array)
+    display.LookupTable.ApplyPreset(preset, True)
+    bar = GetScalarBar(display.LookupTable, view)
+    bar.Title, bar.ComponentTitle = title, ""
+    bar.TitleColor = bar.LabelColor = [0, 0, 0]
+    if corner:
+        bar.WindowLocation = corner
+    display.SetScalarBarVisibility(view, True)
+
+
 particles = MergeBlocks(Input=blocks[0])
 spheres = Glyph(Input=particles, GlyphType="Sphere")
 spheres.ScaleArray = ["POINTS", "radius"]
@@ -35,14 +49,7 @@ spheres.GlyphMode = "All Points"
 spheres.GlyphType.ThetaResolution = 16
 spheres.GlyphType.PhiResolution = 12
 shown = Show(spheres, view)
-ColorBy(shown, ("POINTS", "speed"))
-shown.LookupTable = GetColorTransferFunction("speed")
-shown.LookupTable.ApplyPreset("Viridis (matplotlib)", True)
-bar = GetScalarBar(shown.LookupTable, view)
-bar.Title = "speed (m/s)"
-bar.ComponentTitle = ""
-bar.TitleColor = bar.LabelColor = [0, 0, 0]
-shown.SetScalarBarVisibility(view, True)
+coloured(shown, "POINTS", "speed", "Viridis (matplotlib)", "speed (m/s)")
 
 walls = Show(MergeBlocks(Input=blocks[1]), view)
 walls.DiffuseColor = [0.75, 0.75, 0.75]
@@ -55,15 +62,7 @@ if os.path.exists(bonds_file):
     # Tubes a little thicker than cable spheres, so the bonds show over their particles.
     tubes = Tube(Input=bonds_source, Radius=float(os.environ.get("BOND_TUBE_RADIUS", "0.012")), NumberofSides=8)
     bonds = Show(tubes, view)
-    ColorBy(bonds, ("CELLS", "tension"))
-    bonds.LookupTable = GetColorTransferFunction("tension")
-    bonds.LookupTable.ApplyPreset("Cool to Warm", True)
-    tbar = GetScalarBar(bonds.LookupTable, view)
-    tbar.Title = "bond tension (N)"
-    tbar.ComponentTitle = ""
-    tbar.TitleColor = tbar.LabelColor = [0, 0, 0]
-    tbar.WindowLocation = "Upper Right Corner"
-    bonds.SetScalarBarVisibility(view, True)
+    coloured(bonds, "CELLS", "tension", "Cool to Warm", "bond tension (N)", "Upper Right Corner")
 
 view.ViewTime = frame
 for source in [spheres] + ([tubes] if os.path.exists(bonds_file) else []):
