@@ -64,7 +64,8 @@ fn recorded_frames(path: &Path) -> usize {
     for msg in DecoderApp::decode_eager(std::io::BufReader::new(&bytes[..])).unwrap() {
         let LogMsg::ArrowMsg(_, arrow) = msg.expect("every message decodes") else { continue };
         let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
-        if chunk.entity_path().to_string() == "/world/particles" {
+        // Frames are on the timeline; the static annotation context is not one.
+        if chunk.entity_path().to_string() == "/world/particles" && !chunk.is_static() {
             frames += chunk.num_rows();
         }
     }
