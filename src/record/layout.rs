@@ -29,8 +29,8 @@ fn title(c: &Column) -> String {
         "N" if c.name.contains("tension") => ("tension", "N"),
         "N" => ("force", "N"),
         "J" => ("energy", "J"),
-        "m_per_s" => ("speed", "m/s"),
-        "m2" => ("area", "m²"),
+        "m/s" => ("speed", "m/s"),
+        "m²" => ("area", "m²"),
         "kg" => ("mass", "kg"),
         "" => return prefix.to_owned(),
         other => return format!("{prefix} ({other})"),
@@ -102,10 +102,12 @@ mod tests {
             Column::new("net_force", "N"),
             Column::new("net_normal_force", "N"),
             Column::new("contacts", ""),
+            Column::new("debris_approach_speed", "m/s"),
+            Column::new("net_loaded_area", "m²"),
         ];
         let g = groups(&c);
         let titles: Vec<&str> = g.iter().map(|(t, _)| t.as_str()).collect();
-        assert_eq!(titles, ["net force (N)", "mesh tension (N)", "debris energy (J)", "debris", "contacts"]);
+        assert_eq!(titles, ["net force (N)", "mesh tension (N)", "debris energy (J)", "debris", "contacts", "debris speed (m/s)", "net area (m²)"]);
         assert_eq!(g[2].1, ["debris_kinetic_translational_J", "debris_kinetic_rotational_J"]);
         assert_eq!(g[1].1, ["mesh_max_tension_N"], "the coordinates of the largest tension get no tab");
     }
