@@ -275,3 +275,24 @@ fn plot_command_compares_runs() {
     assert_eq!(code, 2);
     assert!(err.contains("does not exist") && err.contains("no-such-folder"), "{err}");
 }
+
+/// `Plots` draws the curves, not the event times (nor coordinates, `Column::is_curve`): a
+/// ball dropped on a floor gets a plot of its kinetic energy but none of its impact time (a
+/// constant once it has hit). Before, every column had a PNG.
+#[test]
+fn plots_leave_out_event_times_and_coordinates() {
+    let (mut sim, dir) = run(
+        "plots-curves",
+        &format!(
+            "(name: \"drop\", solver: (dt: Fixed(1e-5), duration: 0.05, gravity: (0, 0, -9.81)), {ROCK},
+              generators: [(name: \"ball\", material: \"rock\", layout: List([(position: (0, 0, 0.105), radius: 0.1)]))],
+              walls: [(name: \"floor\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))],
+              outputs: [Csv(file: \"s.csv\", interval: 0.005, series: [Kinetic(group: \"ball\", impact: [\"floor\"])]), Plots(dir: \"plots\")])"
+        ),
+    );
+    sim.finish("drop").unwrap();
+    let plots = dir.join("plots");
+    assert!(plots.join("ball_kinetic_translational.png").exists());
+    assert!(series(&sim, "ball_impact_time_s").iter().any(|p| p.1.is_finite()), "the ball hits the floor");
+    assert!(!plots.join("ball_impact_time.png").exists(), "no plot of an event time");
+}

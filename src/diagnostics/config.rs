@@ -30,7 +30,8 @@ pub enum OutputSpec {
         #[serde(default)]
         means: Vec<MeanSpec>,
     },
-    /// One PNG plot per series column (needs a `Csv` output), written at the end of the run.
+    /// One PNG plot per series column that reads as a curve (not event times or coordinates;
+    /// needs a `Csv` output), written at the end of the run.
     Plots {
         /// Folder inside the run folder.
         dir: String,

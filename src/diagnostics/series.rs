@@ -235,7 +235,7 @@ impl SeriesTable {
         summary_file.write_all((text + "\n").as_bytes()).map_err(|e| cannot("write", &path, e))?;
         written.push(path);
         if let Some(dir) = &self.plot_dir {
-            for (c, col) in self.columns.iter().enumerate().skip(1) {
+            for (c, col) in self.columns.iter().enumerate().skip(1).filter(|(_, col)| col.is_curve()) {
                 let file: String = col.name.chars().map(|c| if c.is_alphanumeric() || c == '_' || c == '-' { c } else { '_' }).collect();
                 let path = dir.join(format!("{file}.png"));
                 let y = if col.unit.is_empty() { col.name.clone() } else { format!("{} ({})", col.name, col.unit) };

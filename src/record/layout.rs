@@ -15,12 +15,6 @@ use rerun::blueprint::{Blueprint, BlueprintActivation, BlueprintPanel, Horizonta
 /// Seconds of viewing the whole run takes at the recording's playback speed.
 pub const VIEWING_SECONDS: f64 = 60.0;
 
-/// A column drawn as a curve: not a coordinate, not an event time.
-fn plotted(c: &Column) -> bool {
-    let coordinate = c.unit == "m" && ["_x", "_y", "_z"].iter().any(|axis| c.name.ends_with(axis));
-    !coordinate && c.unit != "s"
-}
-
 /// Tab title of a column: its prefix, what it measures, the unit (`net force (N)`,
 /// `Cab5 tension (N)`).
 fn title(c: &Column) -> String {
@@ -43,7 +37,7 @@ fn title(c: &Column) -> String {
 /// then cable and mesh tensions, then the rest.
 fn groups(columns: &[Column]) -> Vec<(String, Vec<String>)> {
     let mut out: Vec<(String, Vec<String>)> = Vec::new();
-    for c in columns.iter().filter(|c| plotted(c)) {
+    for c in columns.iter().filter(|c| c.is_curve()) {
         let title = title(c);
         match out.iter_mut().find(|(t, _)| *t == title) {
             Some((_, headers)) => headers.push(c.header()),

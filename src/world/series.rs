@@ -19,6 +19,14 @@ impl Column {
         Self { name: name.into(), unit }
     }
 
+    /// Whether the column reads as a curve over time: not a coordinate (`mesh_max_tension_x`
+    /// in m) and not an event time (`debris_impact_time` in s). Plots and the recording's
+    /// layout leave the others out; the CSV and the recording keep them.
+    pub fn is_curve(&self) -> bool {
+        let coordinate = self.unit == "m" && ["_x", "_y", "_z"].iter().any(|axis| self.name.ends_with(axis));
+        !coordinate && self.unit != "s"
+    }
+
     /// CSV header cell and Rerun entity name: `name_unit` (`name` alone without a unit),
     /// the unit spelled in ASCII without a slash (`m2`, `m_per_s`).
     pub fn header(&self) -> String {
