@@ -25,14 +25,18 @@ pub struct StructureForce {
     pub area_cell: Option<f64>,
 }
 
+/// The columns of a `Force` diagnostic named `n` (with the loaded area when `area`).
+pub fn force_columns(n: &str, area: bool) -> Vec<Column> {
+    let mut c = vec![Column::new(format!("{n}_force"), "N"), Column::new(format!("{n}_normal_force"), "N"), Column::new(format!("{n}_contacts"), "")];
+    if area {
+        c.push(Column::new(format!("{n}_loaded_area"), "m²"));
+    }
+    c
+}
+
 impl Diagnostic for StructureForce {
     fn columns(&self) -> Vec<Column> {
-        let n = &self.name;
-        let mut c = vec![Column::new(format!("{n}_force"), "N"), Column::new(format!("{n}_normal_force"), "N"), Column::new(format!("{n}_contacts"), "")];
-        if self.area_cell.is_some() {
-            c.push(Column::new(format!("{n}_loaded_area"), "m²"));
-        }
-        c
+        force_columns(&self.name, self.area_cell.is_some())
     }
 
     fn sample(&mut self, world: &mut World) -> Vec<f64> {

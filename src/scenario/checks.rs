@@ -150,7 +150,7 @@ fn check_series(series: &[SeriesSpec], o: usize, src: &Source) -> Result<(), Sce
         if let SeriesSpec::Force { name, .. } = spec {
             let at = [At::Field("outputs"), At::Item(o), At::Field("series"), At::Item(s), At::Field("name")];
             check_name(name, "series", src, &at)?;
-            if let Some(clash) = ["force_N", "normal_force_N", "contacts", "loaded_area_m2"].iter().map(|c| format!("{name}_{c}")).find(|h| global.contains(h)) {
+            if let Some(clash) = crate::diagnostics::structure_force::force_columns(name, true).iter().map(|c| c.header()).find(|h| global.contains(h)) {
                 return Err(src
                     .error_in(&at, format!("a Force named \"{name}\" would write the column {clash}, which the scene-wide series already has"))
                     .with_hint("name the Force after its structure, e.g. \"barrier\""));
