@@ -53,6 +53,24 @@ fn ledger_closes_on_bouncing_colliding_sliding_spheres() {
     assert!(worst < 0.01, "the ledger does not close: {worst:.3e}");
 }
 
+/// The same scene with elastic-plastic rolling springs, and a pyramid of four spheres whose
+/// base rolls apart under the top one (springs between particles, loaded and slipping): the
+/// energy the springs hold is elastic, what they lose at their limit is `rolling`.
+#[test]
+fn ledger_closes_with_elastic_plastic_rolling_springs() {
+    let pyramid = ",
+         (position: (1.0, 1.0, 0.05), radius: 0.05),
+         (position: (1.1, 1.0, 0.05), radius: 0.05),
+         (position: (1.05, 1.0866, 0.05), radius: 0.05),
+         (position: (1.05, 1.0289, 0.1317), radius: 0.05)";
+    let ron = scene(&format!("{BOUNCING}{pyramid}")).replace("gravity: (0, 0, -9.81)", "gravity: (0, 0, -9.81), rolling_model: ElasticPlastic");
+    let sim = run(&ron);
+    let (worst, last) = closure(&sim, &["energy_rolling_J", "energy_contact_elastic_J"]);
+    println!("worst closure {worst:.2e}; rolling loss {:.4e} J, contact elastic at the end {:.4e} J", last[0], last[1]);
+    assert!(last[0] > 0.0, "the rolling springs slip");
+    assert!(worst < 0.01, "the ledger does not close: {worst:.3e}");
+}
+
 /// A sphere thrown obliquely at the floor (2 m/s along, 2.2 m/s into it) bounces with
 /// friction acting during the impacts, the normal force and with it the tangential
 /// stiffness S_t = 8 G* √(R* δ) changing under a stored tangential spring.

@@ -1,16 +1,17 @@
-//! Rolling friction (EDEM constant directional torque, τ = −μ_r F_n R ω̂): a sphere rolling
-//! without slip on a plane decelerates at a = (5/7) μ_r g, from m a = F_f and
-//! I α = −F_f R − μ_r m g R with I = 2/5 m R² and a = α R.
+//! Rolling resistance, both models (`solver.rolling_model`, `contact::rolling`): a sphere
+//! rolling without slip on a plane meets the torque μ_r F_n R and decelerates at
+//! a = (5/7) μ_r g, from m a = F_f and I α = −F_f R − μ_r m g R with I = 2/5 m R² and
+//! a = α R; it stops at t = v₀/a, and must then stay at rest.
 
 mod common;
 use common::*;
 
-#[test]
-fn rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
-    let (mu_r, g, r, v0) = (0.1, 9.81, 0.01, 1.0);
-    // Start rolling: ω = v/R about +y for motion along +x. Let the contact settle first.
-    let mut sim = sim(&format!(
-        "(name: \"roll\", solver: (dt: RayleighFraction(0.2), duration: 1.0, gravity: (0, 0, -{g})),
+const MODELS: [&str; 2] = ["ConstantTorque", "ElasticPlastic"];
+
+/// A sphere of radius `r` set on a plane rolling along +x at `v0` without slip.
+fn rolling_sphere(model: &str, mu_r: f64, r: f64, v0: f64) -> (flexdem::Simulation, f64) {
+    let sim = sim(&format!(
+        "(name: \"roll\", solver: (dt: RayleighFraction(0.2), duration: 1.0, gravity: (0, 0, -9.81), rolling_model: {model}),
           materials: [(name: \"m\", density: 2500, youngs_modulus: 1e8, poisson: 0.25)],
           interactions: [(between: (\"m\", \"m\"), friction: 0.5, rolling_friction: {mu_r}, restitution: 0.2)],
           generators: [(material: \"m\", layout: List([(position: (0, 0, {z}), radius: {r}, velocity: ({v0}, 0, 0), angular_velocity: (0, {w}, 0))]))],
@@ -19,19 +20,96 @@ fn rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
         w = v0 / r,
     ));
     let dt = sim.world.resource::<flexdem::world::time::StepParams>().dt;
-    let settle = (0.05 / dt) as u64;
-    sim.run_steps(settle, |_| {}).unwrap();
-    let (t0, v_a) = (sim.clock().time, sim.particles()[0].velocity.x);
-    let span = (0.5 / dt) as u64;
-    sim.run_steps(span, |_| {}).unwrap();
-    let (t1, v_b) = (sim.clock().time, sim.particles()[0].velocity.x);
-    let a = (v_a - v_b) / (t1 - t0);
-    let expected = 5.0 / 7.0 * mu_r * g;
-    println!("deceleration {a:.5} m/s², expected {expected:.5}");
-    assert!(rel(a, expected) < 0.02, "a = {a}, expected {expected}");
+    (sim, dt)
 }
 
-/// A sphere resting on a plane, spinning about the vertical (a spin that no contact force
+#[test]
+fn rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
+    let (mu_r, g) = (0.1, 9.81);
+    for model in MODELS {
+        let (mut sim, dt) = rolling_sphere(model, mu_r, 0.01, 1.0);
+        // Let the contact settle (the normal force reaches m g).
+        sim.run_steps((0.05 / dt) as u64, |_| {}).unwrap();
+        let (t0, v_a) = (sim.clock().time, sim.particles()[0].velocity.x);
+        sim.run_steps((0.5 / dt) as u64, |_| {}).unwrap();
+        let (t1, v_b) = (sim.clock().time, sim.particles()[0].velocity.x);
+        let a = (v_a - v_b) / (t1 - t0);
+        let expected = 5.0 / 7.0 * mu_r * g;
+        println!("{model}: deceleration {a:.5} m/s², expected {expected:.5}");
+        assert!(rel(a, expected) < 0.02, "{model}: a = {a}, expected {expected}");
+    }
+}
+
+/// The sphere stops where the continuous law says (t = v₀/a, distance v₀²/2a) and stays
+/// there: afterwards its speed stays below 1 % of v₀ and it drifts less than 1 % of the
+/// stopping distance over 0.5 s.
+#[test]
+fn a_rolling_sphere_stops_where_the_law_says_and_stays_there() {
+    let (mu_r, g, r, v0) = (0.1, 9.81, 0.01, 0.1);
+    for model in MODELS {
+        let (mut sim, dt) = rolling_sphere(model, mu_r, r, v0);
+        let a = 5.0 / 7.0 * mu_r * g;
+        let (t_stop, d_stop) = (v0 / a, v0 * v0 / (2.0 * a));
+        sim.run_steps((t_stop / dt) as u64, |_| {}).unwrap();
+        let stopped_at = sim.particles()[0].position.x;
+        let (mut fastest, mut far) = (0.0f64, stopped_at);
+        for _ in 0..(0.5 / dt) as u64 {
+            sim.run_steps(1, |_| {}).unwrap();
+            let p = &sim.particles()[0];
+            fastest = fastest.max(p.velocity.length());
+            far = far.max(p.position.x);
+        }
+        println!("{model}: stopped at {stopped_at:.5e} m (law {d_stop:.5e} m); afterwards fastest {fastest:.3e} m/s, farthest {far:.5e} m");
+        assert!(rel(stopped_at, d_stop) < 0.02, "{model}: stops at {stopped_at} m, the law at {d_stop} m");
+        assert!(fastest < 0.01 * v0, "{model}: after stopping it still moves at {fastest} m/s");
+        assert!(far - stopped_at < 0.01 * d_stop, "{model}: it creeps {} m after stopping", far - stopped_at);
+    }
+}
+
+/// A column of 6 × 6 × 16 spheres (R = 1 cm, μ = 0.5, μ_r = 0.2, positions perturbed by 1 %
+/// of R) collapses on a floor; at 2.5 s it is at rest. Its mean distance from the column's
+/// axis, at 5 % and at 20 % of the Rayleigh step.
+fn collapsed_column(model: &str, fraction: f64) -> (f64, f64) {
+    let mut sim = sim(&format!(
+        "(name: \"column\", solver: (dt: RayleighFraction({fraction}), duration: 2.5, gravity: (0, 0, -9.81), rolling_model: {model},
+            perturb: Some((size: 0.01, seed: 1))),
+          materials: [(name: \"m\", density: 2500, shear_modulus: 1e7, poisson: 0.25)],
+          interactions: [(between: (\"m\", \"m\"), friction: 0.5, rolling_friction: 0.2, restitution: 0.3)],
+          generators: [(material: \"m\", layout: Lattice(radius: 0.01, origin: (0, 0, 0.0101), spacing: (0.0201, 0.0201, 0.0201), count: (6, 6, 16)))],
+          walls: [(material: \"m\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))])"
+    ));
+    let steps = sim.total_steps;
+    sim.run_steps(steps, |_| {}).unwrap();
+    let axis = glam::DVec3::new(2.5 * 0.0201, 2.5 * 0.0201, 0.0);
+    let particles = sim.particles();
+    let spread = particles.iter().map(|p| (p.position - axis).truncate().length()).sum::<f64>() / particles.len() as f64;
+    let fastest = particles.iter().map(|p| p.velocity.length()).fold(0.0, f64::max);
+    (spread, fastest)
+}
+
+/// The collapse must not depend on the step. Measured: with `ElasticPlastic` 0.1441 m at 5 %
+/// and 0.1426 m at 20 % (another seed: 0.1395 and 0.1416 m: the realisations differ by 3 %),
+/// so 5 % is the tolerance.
+fn collapse_is_step_independent(model: &str) {
+    let (fine, v_fine) = collapsed_column(model, 0.05);
+    let (coarse, v_coarse) = collapsed_column(model, 0.2);
+    println!("{model}: mean distance from the axis {fine:.4} m at 5 %, {coarse:.4} m at 20 %; fastest sphere {v_fine:.1e}, {v_coarse:.1e} m/s");
+    assert!(v_fine < 0.01 && v_coarse < 0.01, "{model}: the pile is at rest at 2.5 s");
+    assert!(rel(coarse, fine) < 0.05, "{model}: {coarse} m at 20 %, {fine} m at 5 %");
+}
+
+#[test]
+fn a_collapsing_column_spreads_the_same_at_5_and_20_percent_with_the_rolling_spring() {
+    collapse_is_step_independent("ElasticPlastic");
+}
+
+#[test]
+#[ignore = "measured: with the constant directional torque the column stands at 5 % of the Rayleigh step (0.047 m from the axis, as built) and collapses at 20 % (0.10 m): its chatter near rest lets spheres creep; use rolling_model: ElasticPlastic"]
+fn a_collapsing_column_spreads_the_same_at_5_and_20_percent_with_the_constant_torque() {
+    collapse_is_step_independent("ConstantTorque");
+}
+
+/// `ConstantTorque`: a sphere resting on a plane, spinning about the vertical (a spin that no contact force
 /// opposes, only rolling friction): the torque μ_r m g R decelerates it at
 /// α = μ_r g / (0.4 R) and must stop it at t = ω₀/α, then hold it at rest. The constant
 /// directional torque overshoots: below one step's α Δt the spin flips sign every step and
@@ -39,11 +117,11 @@ fn rolling_sphere_decelerates_at_five_sevenths_mu_r_g() {
 /// but was not kept: it also takes the static resistance out of a pile and moved the rigid
 /// study's impulse by 31 % between 5 and 20 % of the Rayleigh step (docs/error_vs_runtime.md §4).
 #[test]
-#[ignore = "the constant directional rolling torque reverses a slow spin every step; a rolling model with a spring and a plastic limit is needed (issue 12)"]
+#[ignore = "the constant directional rolling torque reverses a slow spin every step; ElasticPlastic has no twisting resistance at all (as LIGGGHTS' epsd2), so neither model stops this spin"]
 fn a_spin_is_stopped_by_rolling_friction_and_stays_stopped() {
     let (mu_r, g, r) = (0.1, 9.81, 0.01);
     let mut sim = sim(&format!(
-        "(name: \"spin\", solver: (dt: RayleighFraction(0.2), duration: 1.0, gravity: (0, 0, -{g})),
+        "(name: \"spin\", solver: (dt: RayleighFraction(0.2), duration: 1.0, gravity: (0, 0, -{g}), rolling_model: ConstantTorque),
           materials: [(name: \"m\", density: 2500, youngs_modulus: 1e8, poisson: 0.25)],
           interactions: [(between: (\"m\", \"m\"), friction: 0.5, rolling_friction: {mu_r}, restitution: 0.2)],
           generators: [(material: \"m\", layout: List([(position: (0, 0, {z}), radius: {r})]))],

@@ -4,7 +4,8 @@
 
 use crate::world::kicks::HalfKicks;
 use super::{contact_dissipation, pair_point, ContactConfig, PairBody, PairContacts};
-use super::hertz_mindlin::{contact_elastic_energy, rolling_dissipation};
+use super::hertz_mindlin::contact_elastic_energy;
+use super::rolling::{rolling_dissipation, RollingModel, RollingSpring};
 use crate::broad_phase::NeighborList;
 use crate::world::energy::{Account, Bodies, EnergyTerms};
 use crate::world::material::InteractionTable;
@@ -52,9 +53,9 @@ pub fn pair_body(b: &Bodies, k: usize, mid_step: bool) -> PairBody {
 /// Elastic energy in the touching pairs, J.
 pub fn pair_elastic_energy(world: &mut World) -> f64 {
     let (Some(list), Some(contacts)) = (world.get_resource::<NeighborList>(), world.get_resource::<PairContacts>()) else { return 0.0 };
-    let (list, contacts) = (list.pairs.clone(), (contacts.normal.clone(), contacts.shear.clone()));
+    let (list, contacts) = (list.pairs.clone(), (contacts.normal.clone(), contacts.shear.clone(), contacts.rolling.clone()));
     let b = Bodies::gather(world);
-    let table = world.resource::<InteractionTable>();
+    let (table, law) = (world.resource::<InteractionTable>(), world.resource::<ContactConfig>().law);
     let mut energy = 0.0;
     for (k, &[i, j]) in list.iter().enumerate() {
         if contacts.0[k] == 0.0 {
@@ -62,7 +63,11 @@ pub fn pair_elastic_energy(world: &mut World) -> f64 {
         }
         let (i, j) = (i as usize, j as usize);
         let (point, ..) = pair_point(&pair_body(&b, i, true), &pair_body(&b, j, true), b.x[i].distance(b.x[j]), None);
-        energy += contact_elastic_energy(table.get(b.material[i], b.material[j]), point.r_star, point.delta_n, contacts.1[k]);
+        let c = table.get(b.material[i], b.material[j]);
+        energy += contact_elastic_energy(c, point.r_star, point.delta_n, contacts.1[k]);
+        if let Some(&m) = contacts.2.get(k) {
+            energy += RollingSpring::at(c, &law, &point, contacts.0[k], point.r_star).energy(m);
+        }
     }
     energy
 }
@@ -93,10 +98,16 @@ pub fn accrue_pair_losses(
         let (damping, friction) = contact_dissipation(c, &config.law, &point, v_rel_now, contacts.output[k].force, normal);
         step.damping += damping;
         step.friction += friction;
-        if config.rolling {
-            for p in [i, j] {
-                step.rolling += rolling_dissipation(c.rolling_friction, normal, b.r[p], b.w_half[p], b.w[p]);
+        match config.rolling {
+            Some(RollingModel::ConstantTorque) => {
+                for p in [i, j] {
+                    step.rolling += rolling_dissipation(c.rolling_friction, normal, b.r[p], b.w_half[p], b.w[p]);
+                }
             }
+            Some(RollingModel::ElasticPlastic) => {
+                step.rolling += RollingSpring::at(c, &config.law, &point, normal, point.r_star).dissipation(contacts.rolling[k], b.w[i] - b.w[j]);
+            }
+            None => {}
         }
     }
     let dt = solver.dt;

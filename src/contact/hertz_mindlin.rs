@@ -28,7 +28,7 @@ pub struct ContactPoint {
 pub struct ContactForce {
     /// Total force on body i, N (body j receives the opposite).
     pub force_on_i: DVec3,
-    /// Total normal force magnitude, compression positive, N (used by rolling friction).
+    /// Total normal force, compression positive, N (it also bounds the rolling resistance).
     pub normal: f64,
 }
 
@@ -206,13 +206,6 @@ pub fn contact_dissipation(c: &PairCoefficients, law: &ContactLaw, p: &ContactPo
 #[inline]
 pub fn contact_elastic_energy(c: &PairCoefficients, r_star: f64, delta_n: f64, shear: DVec3) -> f64 {
     hertz_normal_energy(c.e_star, r_star, delta_n) + tangential_energy(c.g_star, r_star, delta_n, shear)
-}
-
-/// Power dissipated by the rolling-friction torque τ = −μ_r F_n R ω̂ on one sphere of radius
-/// `r` (direction from the mid-step spin `w_half`, working at the end-of-step spin `w_now`), W.
-#[inline]
-pub fn rolling_dissipation(mu_r: f64, normal: f64, r: f64, w_half: DVec3, w_now: DVec3) -> f64 {
-    if w_half == DVec3::ZERO { 0.0 } else { mu_r * normal.max(0.0) * r * w_half.normalize().dot(w_now) }
 }
 
 /// Elastic energy stored in a contact's tangential spring, ½ S_t |δ_t|², J.

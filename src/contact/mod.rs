@@ -11,13 +11,14 @@ pub mod energy;
 pub mod hertz_mindlin;
 pub mod rayleigh;
 pub mod resolve;
+pub mod rolling;
 
 pub use hertz_mindlin::{contact_dissipation, hertz_mindlin, ContactForce, ContactLaw, ContactPoint, FrictionLimit, NormalForceClip, SlidingSpring};
 
 use crate::broad_phase::{NeighborList, NEW_PAIR};
 use crate::world::components::*;
 use crate::world::material::InteractionTable;
-use crate::world::table::{single_table, split_by_chunks, ForceQuery, CHUNK};
+use crate::world::table::{single_table, split_by_chunks, split_by_chunks_or_empty, ForceQuery, CHUNK};
 use crate::plugin::{BuildCtx, Plugin};
 use crate::world::index::ParticleSummary;
 use crate::schedule::{stepping, ContactSystems, DiagnosticsSystems};
@@ -28,6 +29,7 @@ use crate::world::time::StepParams;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;
+use rolling::{rolling_torque, RollingModel, RollingSpring};
 
 /// What one touching pair exerts on its second particle, kept for the second pass.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -36,7 +38,7 @@ pub struct PairOutput {
     pub force: DVec3,
     /// Torque on the second particle, N·m.
     pub torque_second: DVec3,
-    /// μ_r F_n of the pair, N (the second particle's rolling-friction load).
+    /// μ_r F_n of the pair, N (the second particle's load of the constant rolling torque).
     pub rolling: f64,
 }
 
@@ -50,6 +52,11 @@ pub struct PairContacts {
     pub output: Vec<PairOutput>,
     /// Normal force, compression positive, N; exactly 0 when the pair does not touch.
     pub normal: Vec<f64>,
+    /// Rolling moment M of each pair, N·m (the torque on the second particle; the first
+    /// receives −M); empty unless the rolling model has a spring.
+    pub rolling: Vec<DVec3>,
+    /// Whether `rolling` is kept.
+    keeps_rolling: bool,
 }
 
 impl PairContacts {
@@ -67,6 +74,9 @@ impl PairContacts {
         let carry = |k: u32| k != NEW_PAIR;
         self.shear = list.carried_from.iter().map(|&k| if carry(k) { self.shear[k as usize] } else { DVec3::ZERO }).collect();
         self.normal = list.carried_from.iter().map(|&k| if carry(k) { self.normal[k as usize] } else { 0.0 }).collect();
+        if self.keeps_rolling {
+            self.rolling = list.carried_from.iter().map(|&k| if carry(k) { self.rolling[k as usize] } else { DVec3::ZERO }).collect();
+        }
         let n = list.pairs.len();
         self.output.resize(n, PairOutput::default());
         self.generation = list.generation;
@@ -134,10 +144,11 @@ pub fn compute_pair_contacts(
         split_by_chunks(&mut contacts.shear, starts),
         split_by_chunks(&mut contacts.output, starts),
         split_by_chunks(&mut contacts.normal, starts),
+        split_by_chunks_or_empty(&mut contacts.rolling, starts),
     )
         .into_par_iter()
         .enumerate()
-        .for_each(|(c, (fs, ts, shears, outputs, normals))| {
+        .for_each(|(c, (fs, ts, shears, outputs, normals, moments))| {
             let base = starts[c * CHUNK] as usize;
             for (q, (f, t)) in fs.iter_mut().zip(ts.iter_mut()).enumerate() {
                 let i = c * CHUNK + q;
@@ -156,6 +167,9 @@ pub fn compute_pair_contacts(
                         if *normal != 0.0 {
                             *normal = 0.0;
                             shears[slot] = DVec3::ZERO;
+                            if let Some(m) = moments.get_mut(slot) {
+                                *m = DVec3::ZERO;
+                            }
                         }
                         continue;
                     }
@@ -167,14 +181,26 @@ pub fn compute_pair_contacts(
                     let coefficients = table.get(mat[i].0, mat[j].0);
                     let res = hertz_mindlin(coefficients, &point, &law, &mut shears[slot], dt);
                     let n_cross_f = n.cross(res.force_on_i);
-                    let rolling = coefficients.rolling_friction * res.normal.max(0.0);
+                    let mut output = PairOutput { force: res.force_on_i, torque_second: arm_j * n_cross_f, rolling: 0.0 };
                     fi += res.force_on_i;
                     ti += arm_i * n_cross_f;
-                    rolling_load += rolling;
-                    outputs[slot] = PairOutput { force: res.force_on_i, torque_second: arm_j * n_cross_f, rolling };
+                    match rolling {
+                        Some(RollingModel::ConstantTorque) => {
+                            output.rolling = coefficients.rolling_friction * res.normal.max(0.0);
+                            rolling_load += output.rolling;
+                        }
+                        Some(RollingModel::ElasticPlastic) => {
+                            let spring = RollingSpring::at(coefficients, &law, &point, res.normal, point.r_star);
+                            let m = spring.update(n, wi - w[j].0, &mut moments[slot], dt);
+                            ti -= m;
+                            output.torque_second += m;
+                        }
+                        None => {}
+                    }
+                    outputs[slot] = output;
                     *normal = if res.normal == 0.0 { f64::MIN_POSITIVE } else { res.normal };
                 }
-                if rolling {
+                if rolling == Some(RollingModel::ConstantTorque) {
                     ti += rolling_torque(rolling_load, ri, wi);
                 }
                 f.0 += fi;
@@ -211,7 +237,7 @@ pub fn gather_pair_forces(
                         rolling_load += o.rolling;
                     }
                 }
-                if rolling {
+                if rolling == Some(RollingModel::ConstantTorque) {
                     t.0 += rolling_torque(rolling_load, r[p].0, w[p].0);
                 }
             }
@@ -235,17 +261,21 @@ impl Plugin for ParticleContactPlugin {
         "particle_contact"
     }
     fn reason(&self) -> String {
-        let rolling = if self.config.rolling { ", with rolling friction" } else { "" };
+        let rolling = match self.config.rolling {
+            Some(RollingModel::ConstantTorque) => ", with the constant rolling torque",
+            Some(RollingModel::ElasticPlastic) => ", with elastic-plastic rolling springs",
+            None => "",
+        };
         format!("Hertz-Mindlin no-slip between particles{rolling}")
     }
     fn build(&self, ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
         world.insert_resource(self.config);
-        world.init_resource::<PairContacts>();
+        world.insert_resource(PairContacts { keeps_rolling: self.config.rolling == Some(RollingModel::ElasticPlastic), ..Default::default() });
         schedule.add_systems((compute_pair_contacts, gather_pair_forces).chain().in_set(ContactSystems::Pairs));
         let mut terms = world.resource_mut::<EnergyTerms>();
         terms.register("contact_elastic", Account::Held, pair_elastic_energy);
         if ctx.ledger {
-            ContactLosses::register::<PairLosses>(&mut terms, self.config.rolling);
+            ContactLosses::register::<PairLosses>(&mut terms, self.config.rolling.is_some());
             world.init_resource::<PairLosses>();
             schedule.add_systems(accrue_pair_losses.run_if(stepping).in_set(DiagnosticsSystems::Terms));
         }
@@ -258,23 +288,14 @@ impl Plugin for ParticleContactPlugin {
 pub struct ContactConfig {
     /// The contact law's options (normal clip, sliding spring, friction limit).
     pub law: ContactLaw,
-    /// EDEM's rolling friction is applied: each contact adds the constant directional
-    /// torque τ_i = −μ_r F_n R_i ω̂_i (docs/physics.md §1), summed where the contact is evaluated
-    /// (one pass, no second walk over the neighbour list). On when some interaction has μ_r > 0.
-    pub rolling: bool,
+    /// The rolling resistance ([`rolling`]); `None` when no interaction has μ_r > 0.
+    pub rolling: Option<RollingModel>,
 }
 
 impl ContactConfig {
-    /// The options: the law the scenario asks for; rolling friction where the table has it.
-    pub fn new(law: ContactLaw, table: &InteractionTable) -> Self {
-        ContactConfig { law, rolling: table.any_rolling_friction() }
+    /// The options: the law the scenario asks for; its rolling model where the table has
+    /// rolling friction.
+    pub fn new(law: ContactLaw, rolling: RollingModel, table: &InteractionTable) -> Self {
+        ContactConfig { law, rolling: table.any_rolling_friction().then_some(rolling) }
     }
-}
-
-/// The rolling-friction torque on a particle of radius `r` spinning at `w` from a summed
-/// load Σ μ_r F_n, N·m.
-#[inline]
-pub fn rolling_torque(load: f64, r: f64, w: DVec3) -> DVec3 {
-    let speed = w.length();
-    if load > 0.0 && speed > 0.0 { -(load * r / speed) * w } else { DVec3::ZERO }
 }

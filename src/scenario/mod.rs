@@ -101,6 +101,11 @@ pub struct Solver {
     /// tests/chung_ooi.rs) or `PositiveTotal` (μ max(F_n, 0), flexdem before 2026-12-17).
     #[serde(default)]
     pub friction_limit: crate::contact::FrictionLimit,
+    /// The rolling resistance where an interaction has `rolling_friction` > 0:
+    /// `ConstantTorque` (default, EDEM's, as in the reference study) or `ElasticPlastic`
+    /// (a rolling spring with a plastic limit, Ai et al. 2011; `contact::rolling`).
+    #[serde(default)]
+    pub rolling_model: crate::contact::rolling::RollingModel,
     /// The velocity the contact dashpots act with: `HalfStep` (default, v(n+½)) or
     /// `Predicted` (v(n+½) + a(n) Δt/2, the end-of-step velocity to O(Δt²);
     /// docs/error_vs_runtime.md).

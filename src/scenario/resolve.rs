@@ -10,6 +10,7 @@ use crate::bond::resolve::{resolve_auto_bonds, resolve_bond_types};
 use crate::bond::{BondPlugin, BreakagePlugin};
 use crate::broad_phase::{self, BroadPhasePlugin};
 use crate::contact::resolve::resolve_interactions;
+use crate::contact::rolling::RollingModel;
 use crate::contact::{ContactConfig, ContactLaw, ParticleContactPlugin};
 use crate::diagnostics::resolve::check_output_names;
 use crate::diagnostics::DiagnosticsPlugin;
@@ -55,6 +56,7 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
 
     let contact = ContactConfig::new(
         ContactLaw { normal_force: s.solver.normal_force, sliding_spring: s.solver.sliding_spring, friction_limit: s.solver.friction_limit },
+        s.solver.rolling_model,
         &index.interactions,
     );
     let skin = broad_phase::skin(s.solver.skin, &index.particles);
@@ -108,6 +110,17 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
                 format!("Predicted dashpots with rolling friction at {:.0} % of the Rayleigh step: above 15 % they were measured to double the dashpot losses of a dense layer", 100.0 * fraction),
             )
             .with_hint("use the default HalfStep, or a step below 15 % of the Rayleigh step (docs/error_vs_runtime.md §1c)"),
+        );
+    }
+    // Measured (docs/error_vs_runtime.md §4): the constant rolling torque chatters near rest,
+    // and a pile's impulse, deposit and static load move with the step beyond their spread.
+    if s.solver.rolling_model == RollingModel::ConstantTorque && s.interactions.iter().any(|i| i.rolling_friction > 0.0) && fraction > 0.05 {
+        warnings.push(
+            src.error_in(
+                &[At::Field("solver"), At::Field("rolling_model")],
+                format!("the constant rolling torque at {:.0} % of the Rayleigh step: where particles come to rest its results depend on the step (measured: the rigid study's impulse 20 % lower at 20 % than at 5 %; a column that stands at 5 % collapses at 20 %)", 100.0 * fraction),
+            )
+            .with_hint("use rolling_model: ElasticPlastic, whose results stayed within their ensemble's spread from 5 to 20 % (docs/error_vs_runtime.md §4), or 5 % of the Rayleigh step"),
         );
     }
     let spawn_times = spawned.batches.iter().filter_map(|b| Some((b.particles.first()?.id.0, b.start_time))).collect();

@@ -77,6 +77,8 @@ pub enum Knob {
     /// A factor on the rolling friction of every interaction (0 turns it off): tells what
     /// of a result the rolling-friction model makes.
     RollingFrictionScale(Vec<f64>),
+    /// The rolling resistance model (`solver.rolling_model`).
+    RollingModel(Vec<crate::contact::rolling::RollingModel>),
 }
 
 impl Knob {
@@ -90,6 +92,7 @@ impl Knob {
             Knob::FrictionLimit(v) => v.len(),
             Knob::DashpotVelocity(v) => v.len(),
             Knob::RollingFrictionScale(v) => v.len(),
+            Knob::RollingModel(v) => v.len(),
         }
     }
 
@@ -108,6 +111,7 @@ impl Knob {
             Knob::FrictionLimit(_) => "friction_limit",
             Knob::DashpotVelocity(_) => "dashpot_velocity",
             Knob::RollingFrictionScale(_) => "rolling_friction_scale",
+            Knob::RollingModel(_) => "rolling_model",
         }
     }
 
@@ -124,6 +128,7 @@ impl Knob {
             Knob::FrictionLimit(v) => format!("{:?}", v[k]),
             Knob::DashpotVelocity(v) => format!("{:?}", v[k]),
             Knob::RollingFrictionScale(v) => format!("{}", v[k]),
+            Knob::RollingModel(v) => format!("{:?}", v[k]),
         }
     }
 }

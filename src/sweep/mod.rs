@@ -78,7 +78,7 @@ impl Sweep {
             let bad = match knob {
                 Knob::ShearModulusScale { values, .. } | Knob::Skin(values) => values.iter().find(|v| !(v.is_finite() && **v > 0.0)).copied(),
                 Knob::RollingFrictionScale(values) => values.iter().find(|v| !(v.is_finite() && **v >= 0.0)).copied(),
-                Knob::Dt(_) | Knob::SlidingSpring(_) | Knob::FrictionLimit(_) | Knob::DashpotVelocity(_) => None,
+                Knob::Dt(_) | Knob::SlidingSpring(_) | Knob::FrictionLimit(_) | Knob::DashpotVelocity(_) | Knob::RollingModel(_) => None,
             };
             if let Some(v) = bad {
                 return Err(src.error_in(&[At::Field("knobs"), At::Item(k)], format!("{v} is not a positive finite number (≥ 0 for a rolling-friction scale)")));
@@ -152,6 +152,7 @@ impl Sweep {
                     Knob::SlidingSpring(variants) => s.solver.sliding_spring = variants[v],
                     Knob::FrictionLimit(variants) => s.solver.friction_limit = variants[v],
                     Knob::DashpotVelocity(variants) => s.solver.dashpot_velocity = variants[v],
+                    Knob::RollingModel(variants) => s.solver.rolling_model = variants[v],
                     Knob::RollingFrictionScale(scales) => s.interactions.iter_mut().for_each(|i| i.rolling_friction *= scales[v]),
                     Knob::ShearModulusScale { materials, values } => {
                         for name in materials {

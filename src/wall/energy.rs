@@ -4,7 +4,8 @@
 
 use super::{Wall, WallContacts, WallIndex};
 use crate::contact::energy::ContactLosses;
-use crate::contact::hertz_mindlin::{contact_elastic_energy, rolling_dissipation};
+use crate::contact::hertz_mindlin::contact_elastic_energy;
+use crate::contact::rolling::{rolling_dissipation, RollingModel, RollingSpring};
 use crate::contact::{contact_dissipation, ContactConfig, ContactPoint};
 use crate::world::kicks::HalfKicks;
 use super::predicted;
@@ -40,13 +41,16 @@ pub fn wall_elastic_energy(world: &mut World) -> f64 {
     for (id, r, m) in q.iter(world) {
         by_id[id.0 as usize] = (r.0, m.0);
     }
-    let (walls, table) = (world.resource::<WallContacts>(), world.resource::<InteractionTable>());
+    let (walls, table, law) = (world.resource::<WallContacts>(), world.resource::<InteractionTable>(), world.resource::<ContactConfig>().law);
     let mut energy = 0.0;
     for (p, &(r, material)) in by_id.iter().enumerate().take(walls.start.len().saturating_sub(1)) {
         for k in walls.start[p] as usize..walls.start[p + 1] as usize {
             if walls.normal[k] != 0.0 {
                 let c = table.get(material, walls.wall_material[walls.keys[k].0 as usize]);
                 energy += contact_elastic_energy(c, r, walls.geometry[k].1, walls.shear[k]);
+                if let Some(&m) = walls.rolling.get(k) {
+                    energy += RollingSpring::of(c, &law, r, walls.geometry[k].1, walls.normal[k], r).energy(m);
+                }
             }
         }
     }
@@ -91,8 +95,12 @@ pub fn accrue_wall_energy(
             let (damping, friction) = contact_dissipation(c, &config.law, &point, v_rel_now, contacts.force[k], contacts.normal[k]);
             step.damping += damping;
             step.friction += friction;
-            if config.rolling {
-                step.rolling += rolling_dissipation(c.rolling_friction, contacts.normal[k], b.r[p], b.w_half[p], b.w[p]);
+            match config.rolling {
+                Some(RollingModel::ConstantTorque) => step.rolling += rolling_dissipation(c.rolling_friction, contacts.normal[k], b.r[p], b.w_half[p], b.w[p]),
+                Some(RollingModel::ElasticPlastic) => {
+                    step.rolling += RollingSpring::at(c, &config.law, &point, contacts.normal[k], b.r[p]).dissipation(contacts.rolling[k], b.w[p]);
+                }
+                None => {}
             }
             // The wall's drive does the work the contact does on the particle.
             input += contacts.force[k].dot(wall_velocity[wall]);

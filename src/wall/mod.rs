@@ -24,9 +24,10 @@ pub use stl::parse_stl;
 
 use crate::broad_phase::{carry_over, grid::max_displacement_sq, group_starts, NeighborList, NEW_PAIR};
 use crate::world::components::*;
+use crate::contact::rolling::{rolling_torque, RollingModel, RollingSpring};
 use crate::contact::{hertz_mindlin, ContactConfig, ContactPoint};
 use crate::world::material::InteractionTable;
-use crate::world::table::{single_table, split_by_chunks, ForceQuery, CHUNK};
+use crate::world::table::{single_table, split_by_chunks, split_by_chunks_or_empty, ForceQuery, CHUNK};
 use crate::plugin::{BuildCtx, Plugin};
 use crate::world::index::ParticleSummary;
 use crate::schedule::{stepping, ContactSystems, DiagnosticsSystems, Stage};
@@ -58,6 +59,11 @@ pub struct WallContacts {
     pub keys: Vec<(u16, u32)>,
     /// Tangential history per candidate, m.
     pub shear: Vec<DVec3>,
+    /// Rolling moment per candidate, N·m (the torque on the particle is −M); empty unless
+    /// the rolling model has a spring.
+    pub rolling: Vec<DVec3>,
+    /// Whether `rolling` is kept.
+    pub keeps_rolling: bool,
     /// Normal force per candidate, N (0 when not touching or not counted).
     pub normal: Vec<f64>,
     /// Force on the particle per candidate, N (valid where `normal != 0`; for diagnostics).
@@ -122,7 +128,11 @@ impl WallContacts {
         let start = group_starts(n, flat.iter().map(|c| c.0));
         let keys: Vec<(u16, u32)> = flat.iter().map(|c| c.1).collect();
         let carried = carry_over(&self.keys, &self.start, &keys, &start);
-        self.shear = carried.iter().map(|&k| if k == NEW_PAIR { DVec3::ZERO } else { self.shear[k as usize] }).collect();
+        let carry = |history: &[DVec3]| carried.iter().map(|&k| if k == NEW_PAIR { DVec3::ZERO } else { history[k as usize] }).collect();
+        self.shear = carry(&self.shear);
+        if self.keeps_rolling {
+            self.rolling = carry(&self.rolling);
+        }
         self.normal = vec![0.0; keys.len()];
         self.force = vec![DVec3::ZERO; keys.len()];
         self.geometry = vec![(DVec3::ZERO, 0.0); keys.len()];
@@ -235,12 +245,13 @@ pub fn compute_wall_contacts(
     let c = &mut *contacts;
     let (start, keys) = (&c.start, &c.keys);
     // Split the candidate buffers at the fixed particle chunks, so each task owns its piece.
-    type Piece<'a> = (((&'a mut [DVec3], &'a mut [f64]), &'a mut [DVec3]), &'a mut [(DVec3, f64)]);
+    type Piece<'a> = ((((&'a mut [DVec3], &'a mut [f64]), &'a mut [DVec3]), &'a mut [(DVec3, f64)]), &'a mut [DVec3]);
     let pieces: Vec<Piece> = split_by_chunks(&mut c.shear, start)
         .into_iter()
         .zip(split_by_chunks(&mut c.normal, start))
         .zip(split_by_chunks(&mut c.force, start))
         .zip(split_by_chunks(&mut c.geometry, start))
+        .zip(split_by_chunks_or_empty(&mut c.rolling, start))
         .collect();
     let ctx = WallStep {
         table: &table,
@@ -260,7 +271,7 @@ pub fn compute_wall_contacts(
     )
         .into_par_iter()
         .enumerate()
-        .map_init(Vec::<TriangleHit>::new, |hits, (ch, (fs, ts, (((shear, normal), forces), geometry)))| {
+        .map_init(Vec::<TriangleHit>::new, |hits, (ch, (fs, ts, ((((shear, normal), forces), geometry), moments)))| {
             let mut depth = StepDepth::default();
             let base = start[ch * CHUNK] as usize;
             for (q, (f, t)) in fs.iter_mut().zip(ts.iter_mut()).enumerate() {
@@ -283,14 +294,18 @@ pub fn compute_wall_contacts(
                         normal: &mut normal[lo..hi],
                         force: &mut forces[lo..hi],
                         geometry: &mut geometry[lo..hi],
+                        rolling: if moments.is_empty() { &mut [] } else { &mut moments[lo..hi] },
                     };
                     let (df, dtq) = ctx.particle(&body, start[p] as usize, slots, hits, &mut depth);
                     f.0 += df;
                     t.0 += dtq;
                 }
-                for (s, fn_) in shear[lo..hi].iter_mut().zip(&normal[lo..hi]) {
+                for (k, fn_) in (lo..hi).zip(&normal[lo..hi]) {
                     if *fn_ == 0.0 {
-                        *s = DVec3::ZERO;
+                        shear[k] = DVec3::ZERO;
+                        if let Some(m) = moments.get_mut(k) {
+                            *m = DVec3::ZERO;
+                        }
                     }
                 }
             }
@@ -321,6 +336,8 @@ struct Slots<'a> {
     normal: &'a mut [f64],
     force: &'a mut [DVec3],
     geometry: &'a mut [(DVec3, f64)],
+    /// Rolling moments (empty unless kept).
+    rolling: &'a mut [DVec3],
 }
 
 /// What every particle's wall evaluation shares within one step.
@@ -332,7 +349,7 @@ struct WallStep<'a> {
     law: crate::contact::ContactLaw,
     /// This step's half-kicks, when the dashpots act with the predicted velocity.
     kicks: Option<&'a HalfKicks>,
-    rolling: bool,
+    rolling: Option<RollingModel>,
     gravity: DVec3,
     /// Warning fraction of the penetration monitor.
     warning: f64,
@@ -342,7 +359,7 @@ impl WallStep<'_> {
     /// Force and torque on one particle from its candidates `first..first + shear.len()`;
     /// its contacts are added to the step's `depth`.
     fn particle(&self, b: &WallBody, first: usize, slots: Slots, hits: &mut Vec<TriangleHit>, depth: &mut StepDepth) -> (DVec3, DVec3) {
-        let Slots { shear, normal, force: forces, geometry } = slots;
+        let Slots { shear, normal, force: forces, geometry, rolling: moments } = slots;
         let (mut force, mut torque, mut rolling_load) = (DVec3::ZERO, DVec3::ZERO, 0.0);
         let mut apply = |n: DVec3, delta_n: f64, wall: &Wall, wall_index: u16, slot: usize, shear: &mut [DVec3], normal: &mut [f64]| {
             let arm = b.r - 0.5 * delta_n;
@@ -351,9 +368,16 @@ impl WallStep<'_> {
             let point = ContactPoint { n, delta_n, r_star: b.r, m_star: b.m, v_rel, v_damp };
             let coefficients = self.table.get(b.material, wall.material);
             let res = hertz_mindlin(coefficients, &point, &self.law, &mut shear[slot], self.dt);
-            rolling_load += coefficients.rolling_friction * res.normal.max(0.0);
             force += res.force_on_i;
             torque += arm * n.cross(res.force_on_i);
+            match self.rolling {
+                Some(RollingModel::ConstantTorque) => rolling_load += coefficients.rolling_friction * res.normal.max(0.0),
+                // R_r = R against a wall; walls do not spin.
+                Some(RollingModel::ElasticPlastic) => {
+                    torque -= RollingSpring::at(coefficients, &self.law, &point, res.normal, b.r).update(n, b.w, &mut moments[slot], self.dt);
+                }
+                None => {}
+            }
             normal[slot] = if res.normal == 0.0 { f64::MIN_POSITIVE } else { res.normal };
             forces[slot] = res.force_on_i;
             geometry[slot] = (n, delta_n);
@@ -405,8 +429,8 @@ impl WallStep<'_> {
                 }
             }
         }
-        if self.rolling {
-            torque += crate::contact::rolling_torque(rolling_load, b.r, b.w);
+        if self.rolling == Some(RollingModel::ConstantTorque) {
+            torque += rolling_torque(rolling_load, b.r, b.w);
         }
         (force, torque)
     }
@@ -465,6 +489,7 @@ impl Plugin for WallContactPlugin {
         world.insert_resource(WallContacts {
             skin: self.skin,
             wall_material: self.walls.iter().map(|w| w.material).collect(),
+            keeps_rolling: self.config.rolling == Some(RollingModel::ElasticPlastic),
             ..Default::default()
         });
         schedule.add_systems(compute_wall_contacts.in_set(ContactSystems::Walls));
@@ -474,7 +499,7 @@ impl Plugin for WallContactPlugin {
         let mut terms = world.resource_mut::<EnergyTerms>();
         terms.register("contact_elastic", Account::Held, wall_elastic_energy);
         if ctx.ledger {
-            ContactLosses::register::<WallEnergy>(&mut terms, self.config.rolling);
+            ContactLosses::register::<WallEnergy>(&mut terms, self.config.rolling.is_some());
             if self.energy_input() {
                 terms.register("input", Account::Input, |w| w.resource::<WallEnergy>().input);
             }

@@ -58,3 +58,12 @@ pub fn split_by_chunks<'a, T>(mut data: &'a mut [T], start: &[u32]) -> Vec<&'a m
     }
     pieces
 }
+
+/// As [`split_by_chunks`], but an empty `data` (per-contact state a scene does not keep)
+/// gives one empty piece per chunk.
+pub fn split_by_chunks_or_empty<'a, T>(data: &'a mut [T], start: &[u32]) -> Vec<&'a mut [T]> {
+    if data.is_empty() {
+        return (0..start.len().saturating_sub(1).div_ceil(CHUNK)).map(|_| Default::default()).collect();
+    }
+    split_by_chunks(data, start)
+}
