@@ -142,6 +142,7 @@ fn main() -> ExitCode {
         Command::Check { .. } => cli::check::check(&scene),
         Command::Calibrate { .. } | Command::Estimate { .. } | Command::Plot { .. } | Command::Sweep { .. } => unreachable!("handled above"),
         Command::Run { out, threads, steps, until, .. } => {
+            let chosen = out.is_some();
             if let Some(out) = out {
                 scene.out_dir = out;
             }
@@ -167,7 +168,7 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            pool.install(|| cli::run::run(&scene, steps))
+            pool.install(|| cli::run::run(&scene, &path, chosen, steps))
         }
     }
 }

@@ -5,6 +5,7 @@ pub mod check;
 pub mod estimate;
 pub mod plot;
 pub mod run;
+pub mod run_folder;
 pub mod sweep;
 
 /// For the commands that only print (check, estimate, plot, calibrate): a closed stdout

@@ -1,16 +1,28 @@
 //! `flexdem run`: the run with its progress, its outputs and its exit code.
 
+use super::run_folder::{self, RunRecord};
 use flexdem::{Scene, Simulation};
+use std::path::Path;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::process::ExitCode;
 use std::time::Instant;
 
-pub fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
+/// Runs `scene` (read from `scenario`) for `steps` (default: its duration) into its output
+/// folder, `chosen` with `--out` or the scenario's own.
+pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>) -> ExitCode {
     // Installed first: a Ctrl-C while the outputs open still ends the run cleanly.
     let stop = flexdem::interrupt::StopRequest::on_signals().unwrap_or_else(|e| {
         eprintln!("warning: cannot catch SIGINT/SIGTERM ({e}): a Ctrl-C will lose the end of the outputs");
         Default::default()
     });
+    match run_folder::prepare(&scene.out_dir, chosen) {
+        Ok(Some(warning)) => eprintln!("{warning}"),
+        Ok(None) => {}
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    }
     // Opens every output: one that cannot be created stops here, before the first step.
     let mut sim = match Simulation::new(scene) {
         Ok(sim) => sim,
@@ -21,6 +33,11 @@ pub fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
     };
     sim.stop_on(stop);
     let total = steps.unwrap_or(sim.total_steps);
+    let record = RunRecord { scenario, name: &scene.name, threads: rayon::current_num_threads(), dt: scene.dt, steps: total };
+    if let Err(e) = run_folder::start(&scene.out_dir, &record) {
+        eprintln!("error: {e}");
+        return ExitCode::from(4);
+    }
     let n = scene.particle_count() as f64;
     eprintln!(
         "{}: {} particles, dt {:.3e} s, {} steps, {} threads, output in {}",
@@ -73,6 +90,14 @@ pub fn run(scene: &Scene, steps: Option<u64>) -> ExitCode {
         }
         Err(e) => eprintln!("error: {e}"),
     }
+    let exit = match (&result, &finished) {
+        (Ok(()), Ok(_)) => "done".to_string(),
+        (Err(e), _) => format!("stopped: {e}"),
+        (Ok(()), Err(e)) => format!("outputs failed: {e}"),
+    };
+    let files = finished.as_ref().map_or(&[][..], |f| f.as_slice());
+    run_folder::finish(&scene.out_dir, &exit, clock.step, wall, files);
+    eprintln!("wrote {}", scene.out_dir.join(run_folder::RUN_LOG).display());
     match result {
         // 128 + the signal, as a shell reports a process the signal ended.
         Err(e @ flexdem::RunError::Interrupted { signal, .. }) => {
