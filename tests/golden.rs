@@ -49,7 +49,7 @@ fn check(what: &str, actual: u64, expected: u64) {
 #[test]
 fn net_catch() {
     // 0.2 s: the debris has landed on the net.
-    check("net_catch 70000 steps", run(shipped("net_catch.ron"), 70_000), 0x9ed735271140882f);
+    check("net_catch 70000 steps", run(shipped("net_catch.ron"), 70_000), 0x196098f20e600eae);
 }
 
 #[test]

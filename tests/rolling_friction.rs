@@ -87,9 +87,9 @@ fn collapsed_column(model: &str, fraction: f64) -> (f64, f64) {
     (spread, fastest)
 }
 
-/// The collapse must not depend on the step. Measured: with `ElasticPlastic` 0.1441 m at 5 %
-/// and 0.1426 m at 20 % (another seed: 0.1395 and 0.1416 m: the realisations differ by 3 %),
-/// so 5 % is the tolerance.
+/// The collapse must not depend on the step. Measured: with `ElasticPlastic` 0.1419 m at 5 %
+/// and 0.1439 m at 20 % (without the twisting spring, two seeds gave 0.1441 and 0.1395 m at
+/// 5 %: realisations differ by 3 %), so 5 % is the tolerance.
 fn collapse_is_step_independent(model: &str) {
     let (fine, v_fine) = collapsed_column(model, 0.05);
     let (coarse, v_coarse) = collapsed_column(model, 0.2);
@@ -109,6 +109,48 @@ fn a_collapsing_column_spreads_the_same_at_5_and_20_percent_with_the_constant_to
     collapse_is_step_independent("ConstantTorque");
 }
 
+/// `ElasticPlastic`: a sphere resting on a plane, spinning about the vertical. Its twisting
+/// spring (Marshall 2009) slips at T = ⅔ a μ_s m g, a = √(R δ) the radius of the contact
+/// patch under the sphere's weight (Hertz: m g = 4/3 E* √R δ^{3/2}): it decelerates at
+/// α = T / (⅖ m R²) and stops at ω₀/α, late by at most the time the spring takes to load,
+/// T / (k_t ω₀) with k_t = ½ S_t a². Then the spring holds it: loaded to T when the spin
+/// stops, it swings the sphere back about its unloaded position, by at most 2 T / k_t, and
+/// does not let it spin on.
+#[test]
+fn a_spin_about_the_vertical_is_stopped_by_the_twisting_spring() {
+    let (mu, g, r, rho, e, nu, w0): (f64, f64, f64, f64, f64, f64, f64) = (0.5, 9.81, 0.01, 2500.0, 1e8, 0.25, 2.0);
+    let mut sim = sim(&format!(
+        "(name: \"twist\", solver: (dt: RayleighFraction(0.2), duration: 1.0, gravity: (0, 0, -{g}), rolling_model: ElasticPlastic),
+          materials: [(name: \"m\", density: {rho}, youngs_modulus: {e}, poisson: {nu})],
+          interactions: [(between: (\"m\", \"m\"), friction: {mu}, rolling_friction: 0.1, restitution: 0.2)],
+          generators: [(material: \"m\", layout: List([(position: (0, 0, {z}), radius: {r}, angular_velocity: (0, 0, {w0}))]))],
+          walls: [(material: \"m\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))])",
+        z = r * (1.0 - 6e-4),
+    ));
+    let dt = sim.world.resource::<flexdem::world::time::StepParams>().dt;
+    let m = rho * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let (e_star, g_star) = (e / (2.0 * (1.0 - nu * nu)), e / (2.0 * (1.0 + nu)) / (2.0 * (2.0 - nu)));
+    let delta = (m * g / (4.0 / 3.0 * e_star * r.sqrt())).powf(2.0 / 3.0);
+    let a = (r * delta).sqrt();
+    let (limit, k_t) = (2.0 / 3.0 * a * mu * m * g, 0.5 * 8.0 * g_star * a * a * a);
+    let t_stop = w0 / (limit / (0.4 * m * r * r));
+    let (mut stop, mut angle, mut range) = (None, 0.0, (0.0f64, 0.0f64));
+    for k in 0..((t_stop + 0.5) / dt) as u64 {
+        sim.run_steps(1, |_| {}).unwrap();
+        let w = sim.particles()[0].angular_velocity.z;
+        angle += w * dt;
+        match stop {
+            None if w <= 0.0 => stop = Some(((k + 1) as f64 * dt, angle)),
+            Some((_, at)) => range = (range.0.min(angle - at), range.1.max(angle - at)),
+            None => {}
+        }
+    }
+    let (t, _) = stop.expect("the spin stops");
+    println!("stopped at {t:.5} s, law {t_stop:.5} s, loading time {:.2e} s; afterwards it turns by {:.3e} to {:.3e} rad, elastic range {:.3e} rad", limit / (k_t * w0), range.0, range.1, limit / k_t);
+    assert!((t - t_stop).abs() < limit / (k_t * w0), "stops at {t} s, the law at {t_stop} s");
+    assert!(range.0 > -2.05 * limit / k_t && range.1 < 0.05 * limit / k_t, "after stopping it turns by {range:?} rad, beyond the spring's range");
+}
+
 /// `ConstantTorque`: a sphere resting on a plane, spinning about the vertical (a spin that no contact force
 /// opposes, only rolling friction): the torque μ_r m g R decelerates it at
 /// α = μ_r g / (0.4 R) and must stop it at t = ω₀/α, then hold it at rest. The constant
@@ -117,7 +159,7 @@ fn a_collapsing_column_spreads_the_same_at_5_and_20_percent_with_the_constant_to
 /// but was not kept: it also takes the static resistance out of a pile and moved the rigid
 /// study's impulse by 31 % between 5 and 20 % of the Rayleigh step (docs/error_vs_runtime.md §4).
 #[test]
-#[ignore = "the constant directional rolling torque reverses a slow spin every step; ElasticPlastic has no twisting resistance at all (as LIGGGHTS' epsd2), so neither model stops this spin"]
+#[ignore = "the constant directional rolling torque reverses a slow spin every step (ElasticPlastic's twisting spring stops it: the test above)"]
 fn a_spin_is_stopped_by_rolling_friction_and_stays_stopped() {
     let (mu_r, g, r) = (0.1, 9.81, 0.01);
     let mut sim = sim(&format!(

@@ -32,7 +32,8 @@ pub fn check(scene: &Scene) -> ExitCode {
     if !scene.walls.is_empty() {
         println!("\nwalls (the side facing the particles)");
         for wall in &scene.walls {
-            println!("  {:<18} {}", wall.name, flexdem::wall::describe_side(&wall.shape));
+            let removed = wall.remove_at.map(|t| format!("; removed at t = {t} s")).unwrap_or_default();
+            println!("  {:<18} {}{removed}", wall.name, flexdem::wall::describe_side(&wall.shape));
         }
     }
     println!("\nplugins");

@@ -5,7 +5,7 @@
 use crate::world::kicks::HalfKicks;
 use super::{contact_dissipation, pair_point, ContactConfig, PairBody, PairContacts};
 use super::hertz_mindlin::contact_elastic_energy;
-use super::rolling::{rolling_dissipation, RollingModel, RollingSpring};
+use super::rolling::{rolling_dissipation, RollingModel, SpinSprings};
 use crate::broad_phase::NeighborList;
 use crate::world::energy::{Account, Bodies, EnergyTerms};
 use crate::world::material::InteractionTable;
@@ -65,8 +65,8 @@ pub fn pair_elastic_energy(world: &mut World) -> f64 {
         let (point, ..) = pair_point(&pair_body(&b, i, true), &pair_body(&b, j, true), b.x[i].distance(b.x[j]), None);
         let c = table.get(b.material[i], b.material[j]);
         energy += contact_elastic_energy(c, point.r_star, point.delta_n, contacts.1[k]);
-        if let Some(&m) = contacts.2.get(k) {
-            energy += RollingSpring::at(c, &law, &point, contacts.0[k], point.r_star).energy(m);
+        if let Some(m) = contacts.2.get(k) {
+            energy += SpinSprings::at(c, &law, &point, contacts.0[k], point.r_star).energy(m);
         }
     }
     energy
@@ -105,7 +105,7 @@ pub fn accrue_pair_losses(
                 }
             }
             Some(RollingModel::ElasticPlastic) => {
-                step.rolling += RollingSpring::at(c, &config.law, &point, normal, point.r_star).dissipation(contacts.rolling[k], b.w[i] - b.w[j]);
+                step.rolling += SpinSprings::at(c, &config.law, &point, normal, point.r_star).dissipation(&contacts.rolling[k], point.n, b.w_half[i] - b.w_half[j], b.w[i] - b.w[j]);
             }
             None => {}
         }

@@ -29,7 +29,7 @@ use crate::world::time::StepParams;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;
-use rolling::{rolling_torque, RollingModel, RollingSpring};
+use rolling::{rolling_torque, ContactMoments, RollingModel, SpinSprings};
 
 /// What one touching pair exerts on its second particle, kept for the second pass.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -52,9 +52,9 @@ pub struct PairContacts {
     pub output: Vec<PairOutput>,
     /// Normal force, compression positive, N; exactly 0 when the pair does not touch.
     pub normal: Vec<f64>,
-    /// Rolling moment M of each pair, N·m (the torque on the second particle; the first
-    /// receives −M); empty unless the rolling model has a spring.
-    pub rolling: Vec<DVec3>,
+    /// Rolling and twisting moments of each pair (torques on the second particle; the first
+    /// receives the opposite); empty unless the rolling model has springs.
+    pub rolling: Vec<ContactMoments>,
     /// Whether `rolling` is kept.
     keeps_rolling: bool,
 }
@@ -75,7 +75,7 @@ impl PairContacts {
         self.shear = list.carried_from.iter().map(|&k| if carry(k) { self.shear[k as usize] } else { DVec3::ZERO }).collect();
         self.normal = list.carried_from.iter().map(|&k| if carry(k) { self.normal[k as usize] } else { 0.0 }).collect();
         if self.keeps_rolling {
-            self.rolling = list.carried_from.iter().map(|&k| if carry(k) { self.rolling[k as usize] } else { DVec3::ZERO }).collect();
+            self.rolling = list.carried_from.iter().map(|&k| if carry(k) { self.rolling[k as usize] } else { ContactMoments::default() }).collect();
         }
         let n = list.pairs.len();
         self.output.resize(n, PairOutput::default());
@@ -168,7 +168,7 @@ pub fn compute_pair_contacts(
                             *normal = 0.0;
                             shears[slot] = DVec3::ZERO;
                             if let Some(m) = moments.get_mut(slot) {
-                                *m = DVec3::ZERO;
+                                *m = ContactMoments::default();
                             }
                         }
                         continue;
@@ -190,8 +190,8 @@ pub fn compute_pair_contacts(
                             rolling_load += output.rolling;
                         }
                         Some(RollingModel::ElasticPlastic) => {
-                            let spring = RollingSpring::at(coefficients, &law, &point, res.normal, point.r_star);
-                            let m = spring.update(n, wi - w[j].0, &mut moments[slot], dt);
+                            let springs = SpinSprings::at(coefficients, &law, &point, res.normal, point.r_star);
+                            let m = springs.update(n, wi - w[j].0, &mut moments[slot], dt);
                             ti -= m;
                             output.torque_second += m;
                         }
@@ -263,7 +263,7 @@ impl Plugin for ParticleContactPlugin {
     fn reason(&self) -> String {
         let rolling = match self.config.rolling {
             Some(RollingModel::ConstantTorque) => ", with the constant rolling torque",
-            Some(RollingModel::ElasticPlastic) => ", with elastic-plastic rolling springs",
+            Some(RollingModel::ElasticPlastic) => ", with elastic-plastic rolling and twisting springs",
             None => "",
         };
         format!("Hertz-Mindlin no-slip between particles{rolling}")

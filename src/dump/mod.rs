@@ -162,7 +162,7 @@ fn write_frame(world: &mut World, dumps: &mut Dumps, k: usize, clock: Clock, par
             particles::write_csv(&csv, particles, &dumps.index).map_err(|e| cannot(&csv, e))?;
             walls_file = if dumps.moving_walls { format!("walls_{:09}.vtp", clock.step) } else { "walls.vtp".to_owned() };
             if dumps.moving_walls || !dumps.walls_written {
-                export(walls::to_vtk(world, &dumps.index.walls, dumps.plane_square), &walls_file)?;
+                export(walls::to_vtk(world, &dumps.index.walls, dumps.plane_square, clock.time), &walls_file)?;
                 dumps.walls_written = true;
             }
             parts.push(Part { part: 1, file: walls_file.as_str() });

@@ -54,15 +54,21 @@ fn to_f32(v: DVec3) -> [f32; 3] {
 }
 
 fn log_walls(rec: &rerun::RecordingStream, world: &mut World, (centre, half_size): (DVec3, f64), moving_only: bool) -> rerun::RecordingStreamResult<()> {
+    let time = world.resource::<Clock>().time;
     let mut q = world.query::<(&Wall, &WallOffset)>();
     for (wall, offset) in q.iter(world) {
-        let moving = wall.velocity != DVec3::ZERO;
+        // A wall that moves or is removed during the run is logged every frame.
+        let moving = wall.velocity != DVec3::ZERO || wall.remove_at.is_some();
         if moving_only != moving {
+            continue;
+        }
+        let path = format!("world/walls/{}", wall.name);
+        if !wall.stands_at(time) {
+            rec.log(path, &rerun::Clear::flat())?;
             continue;
         }
         let (vertices, triangles) = wall.shape.triangles(offset.0, centre, half_size);
         let mesh = rerun::Mesh3D::new(vertices.into_iter().map(to_f32)).with_triangle_indices(triangles).with_albedo_factor(rerun::datatypes::Rgba32::from_unmultiplied_rgba(150, 150, 150, 120));
-        let path = format!("world/walls/{}", wall.name);
         if moving { rec.log(path, &mesh)? } else { rec.log_static(path, &mesh)? }
     }
     Ok(())

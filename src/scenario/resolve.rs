@@ -120,7 +120,7 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
                 &[At::Field("solver"), At::Field("rolling_model")],
                 format!("the constant rolling torque at {:.0} % of the Rayleigh step: where particles come to rest its results depend on the step (measured: the rigid study's impulse 20 % lower at 20 % than at 5 %; a column that stands at 5 % collapses at 20 %)", 100.0 * fraction),
             )
-            .with_hint("use rolling_model: ElasticPlastic, whose results stayed within their ensemble's spread from 5 to 20 % (docs/error_vs_runtime.md §4), or 5 % of the Rayleigh step"),
+            .with_hint("use rolling_model: ElasticPlastic (on the same study: within its ensemble's spread at 10 %, 6 % low in impulse at 20 %; docs/error_vs_runtime.md §4), or 5 % of the Rayleigh step"),
         );
     }
     let spawn_times = spawned.batches.iter().filter_map(|b| Some((b.particles.first()?.id.0, b.start_time))).collect();

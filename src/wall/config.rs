@@ -1,6 +1,6 @@
 //! The `walls` section: planes, rectangles, meshes and STL files, with the side they face.
 
-use crate::world::checked::{finite, finite_list, positive, one};
+use crate::world::checked::{finite, finite_list, one, positive, positive_opt};
 use glam::DVec3;
 use serde::Deserialize;
 
@@ -16,6 +16,10 @@ pub struct WallSpec {
     /// Prescribed translational velocity, m/s.
     #[serde(default, deserialize_with = "finite")]
     pub velocity: DVec3,
+    /// Time at which the wall is taken away, s (a gate that holds a packing until then);
+    /// default never. The elastic energy of its contacts at that moment is booked as lost.
+    #[serde(default, deserialize_with = "positive_opt")]
+    pub remove_at: Option<f64>,
     /// Geometry.
     pub shape: WallShapeSpec,
 }

@@ -5,7 +5,7 @@
 use super::{Wall, WallContacts, WallIndex};
 use crate::contact::energy::ContactLosses;
 use crate::contact::hertz_mindlin::contact_elastic_energy;
-use crate::contact::rolling::{rolling_dissipation, RollingModel, RollingSpring};
+use crate::contact::rolling::{rolling_dissipation, RollingModel, SpinSprings};
 use crate::contact::{contact_dissipation, ContactConfig, ContactPoint};
 use crate::world::kicks::HalfKicks;
 use super::predicted;
@@ -48,8 +48,10 @@ pub fn wall_elastic_energy(world: &mut World) -> f64 {
             if walls.normal[k] != 0.0 {
                 let c = table.get(material, walls.wall_material[walls.keys[k].0 as usize]);
                 energy += contact_elastic_energy(c, r, walls.geometry[k].1, walls.shear[k]);
-                if let Some(&m) = walls.rolling.get(k) {
-                    energy += RollingSpring::of(c, &law, r, walls.geometry[k].1, walls.normal[k], r).energy(m);
+                if let Some(m) = walls.rolling.get(k) {
+                    let (n, delta_n) = walls.geometry[k];
+                    let point = ContactPoint { n, delta_n, r_star: r, m_star: 0.0, v_rel: DVec3::ZERO, v_damp: DVec3::ZERO };
+                    energy += SpinSprings::at(c, &law, &point, walls.normal[k], r).energy(m);
                 }
             }
         }
@@ -98,7 +100,7 @@ pub fn accrue_wall_energy(
             match config.rolling {
                 Some(RollingModel::ConstantTorque) => step.rolling += rolling_dissipation(c.rolling_friction, contacts.normal[k], b.r[p], b.w_half[p], b.w[p]),
                 Some(RollingModel::ElasticPlastic) => {
-                    step.rolling += RollingSpring::at(c, &config.law, &point, contacts.normal[k], b.r[p]).dissipation(contacts.rolling[k], b.w[p]);
+                    step.rolling += SpinSprings::at(c, &config.law, &point, contacts.normal[k], b.r[p]).dissipation(&contacts.rolling[k], n, b.w_half[p], b.w[p]);
                 }
                 None => {}
             }

@@ -24,8 +24,9 @@ pub use stl::parse_stl;
 
 use crate::broad_phase::{carry_over, grid::max_displacement_sq, group_starts, NeighborList, NEW_PAIR};
 use crate::world::components::*;
-use crate::contact::rolling::{rolling_torque, RollingModel, RollingSpring};
-use crate::contact::{hertz_mindlin, ContactConfig, ContactPoint};
+use crate::contact::rolling::{rolling_torque, ContactMoments, RollingModel, SpinSprings};
+use crate::contact::hertz_mindlin::contact_elastic_energy;
+use crate::contact::{hertz_mindlin, ContactConfig, ContactLaw, ContactPoint};
 use crate::world::material::InteractionTable;
 use crate::world::table::{single_table, split_by_chunks, split_by_chunks_or_empty, ForceQuery, CHUNK};
 use crate::plugin::{BuildCtx, Plugin};
@@ -59,9 +60,9 @@ pub struct WallContacts {
     pub keys: Vec<(u16, u32)>,
     /// Tangential history per candidate, m.
     pub shear: Vec<DVec3>,
-    /// Rolling moment per candidate, N·m (the torque on the particle is −M); empty unless
-    /// the rolling model has a spring.
-    pub rolling: Vec<DVec3>,
+    /// Rolling and twisting moments per candidate (the torque on the particle is their
+    /// opposite); empty unless the rolling model has springs.
+    pub rolling: Vec<ContactMoments>,
     /// Whether `rolling` is kept.
     pub keeps_rolling: bool,
     /// Normal force per candidate, N (0 when not touching or not counted).
@@ -73,6 +74,10 @@ pub struct WallContacts {
     pub geometry: Vec<(DVec3, f64)>,
     /// Material of each wall.
     pub wall_material: Vec<u16>,
+    /// Elastic energy the contacts of removed walls held when they went, J.
+    pub released: f64,
+    /// Which walls stood at the last rebuild (a removed wall has no candidates).
+    standing: Vec<bool>,
     reference: Vec<DVec3>,
     wall_reference: Vec<DVec3>,
     list_generation: u64,
@@ -90,8 +95,11 @@ impl WallContacts {
     /// True when some candidate may be missing. With a neighbour list, its per-step
     /// displacement bound is reused (no extra pass): a particle has moved at most
     /// `list.max_displacement + displacement_at_build` since this list was built.
-    fn is_stale(&self, positions: &[Position], walls: &[(&Wall, DVec3)], list: Option<&NeighborList>) -> bool {
+    fn is_stale(&self, positions: &[Position], walls: &[(&Wall, DVec3)], list: Option<&NeighborList>, t: f64) -> bool {
         if positions.len() != self.reference.len() || walls.len() != self.wall_reference.len() {
+            return true;
+        }
+        if walls.iter().zip(&self.standing).any(|((w, _), s)| w.stands_at(t) != *s) {
             return true;
         }
         let wall_moved = walls.iter().zip(&self.wall_reference).map(|((_, o), r)| o.distance(*r)).fold(0.0, f64::max);
@@ -103,17 +111,18 @@ impl WallContacts {
         particle_moved + wall_moved > 0.5 * self.skin
     }
 
-    fn rebuild(&mut self, positions: &[Position], radii: &[Radius], walls: &[(&Wall, DVec3)], list: Option<&NeighborList>) {
+    fn rebuild(&mut self, positions: &[Position], radii: &[Radius], walls: &[(&Wall, DVec3)], list: Option<&NeighborList>, t: f64) {
         const CHUNK: usize = 512;
         let n = positions.len();
         let skin = self.skin;
+        let standing: Vec<bool> = walls.iter().map(|(w, _)| w.stands_at(t)).collect();
         let lists: Vec<Vec<(u32, (u16, u32))>> = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
                 let mut out = Vec::new();
                 for p in c * CHUNK..((c + 1) * CHUNK).min(n) {
                     let (x, reach) = (positions[p].0, radii[p].0 + skin);
-                    for (w, (wall, offset)) in walls.iter().enumerate() {
+                    for (w, (wall, offset)) in walls.iter().enumerate().filter(|(w, _)| standing[*w]) {
                         for e in 0..wall.shape.element_count() {
                             if distance_to_element(&wall.shape, e as u32, *offset, x) < reach {
                                 out.push((p as u32, (w as u16, e as u32)));
@@ -128,10 +137,12 @@ impl WallContacts {
         let start = group_starts(n, flat.iter().map(|c| c.0));
         let keys: Vec<(u16, u32)> = flat.iter().map(|c| c.1).collect();
         let carried = carry_over(&self.keys, &self.start, &keys, &start);
-        let carry = |history: &[DVec3]| carried.iter().map(|&k| if k == NEW_PAIR { DVec3::ZERO } else { history[k as usize] }).collect();
-        self.shear = carry(&self.shear);
+        fn carry<T: Copy + Default>(carried: &[u32], history: &[T]) -> Vec<T> {
+            carried.iter().map(|&k| if k == NEW_PAIR { T::default() } else { history[k as usize] }).collect()
+        }
+        self.shear = carry(&carried, &self.shear);
         if self.keeps_rolling {
-            self.rolling = carry(&self.rolling);
+            self.rolling = carry(&carried, &self.rolling);
         }
         self.normal = vec![0.0; keys.len()];
         self.force = vec![DVec3::ZERO; keys.len()];
@@ -140,6 +151,7 @@ impl WallContacts {
         self.start = start;
         self.reference = positions.iter().map(|p| p.0).collect();
         self.wall_reference = walls.iter().map(|(_, o)| *o).collect();
+        self.standing = standing;
         self.list_generation = list.map_or(0, |l| l.generation);
         self.displacement_at_build = list.map_or(0.0, |l| l.max_displacement);
         self.generation += 1;
@@ -239,13 +251,16 @@ pub fn compute_wall_contacts(
     walls.sort_by_key(|w| w.0);
     let walls: Vec<(&Wall, DVec3)> = walls.into_iter().map(|(_, w, o)| (w, o)).collect();
     let list = list.as_deref();
-    if contacts.is_stale(x, &walls, list) {
-        contacts.rebuild(x, r, &walls, list);
+    // Forces act at the step's end: a wall removed at t is gone for the first step that ends at t or later.
+    let t = clock.time + solver.dt;
+    if contacts.is_stale(x, &walls, list, t) {
+        contacts.released += removed_walls_energy(&contacts, &walls, r, mat, &table, &config.law, t);
+        contacts.rebuild(x, r, &walls, list, t);
     }
     let c = &mut *contacts;
     let (start, keys) = (&c.start, &c.keys);
     // Split the candidate buffers at the fixed particle chunks, so each task owns its piece.
-    type Piece<'a> = ((((&'a mut [DVec3], &'a mut [f64]), &'a mut [DVec3]), &'a mut [(DVec3, f64)]), &'a mut [DVec3]);
+    type Piece<'a> = ((((&'a mut [DVec3], &'a mut [f64]), &'a mut [DVec3]), &'a mut [(DVec3, f64)]), &'a mut [ContactMoments]);
     let pieces: Vec<Piece> = split_by_chunks(&mut c.shear, start)
         .into_iter()
         .zip(split_by_chunks(&mut c.normal, start))
@@ -304,7 +319,7 @@ pub fn compute_wall_contacts(
                     if *fn_ == 0.0 {
                         shear[k] = DVec3::ZERO;
                         if let Some(m) = moments.get_mut(k) {
-                            *m = DVec3::ZERO;
+                            *m = ContactMoments::default();
                         }
                     }
                 }
@@ -315,6 +330,33 @@ pub fn compute_wall_contacts(
     let context = CauseContext { dt: solver.dt, gravity: solver.gravity.length(), largest_radius: monitor.largest_radius, stop: monitor.stop };
     let id = |row: u32| single_table(ids.contiguous_iter().expect("dense particle table")).map_or(row, |ids| ids[row as usize].0);
     monitor.record(depth, clock.step + 1, clock.time + solver.dt, context, id);
+}
+
+/// Elastic energy held by the touching contacts of the walls that stood at the last rebuild
+/// and are gone at `t`, J (it leaves the ledger's held terms when they go).
+fn removed_walls_energy(c: &WallContacts, walls: &[(&Wall, DVec3)], radii: &[Radius], materials: &[MaterialIndex], table: &InteractionTable, law: &ContactLaw, t: f64) -> f64 {
+    let gone: Vec<bool> = walls.iter().zip(&c.standing).map(|((w, _), s)| *s && !w.stands_at(t)).collect();
+    if !gone.contains(&true) {
+        return 0.0;
+    }
+    let mut energy = 0.0;
+    for p in 0..c.start.len().saturating_sub(1) {
+        for k in c.start[p] as usize..c.start[p + 1] as usize {
+            let wall = c.keys[k].0 as usize;
+            if c.normal[k] == 0.0 || !gone[wall] {
+                continue;
+            }
+            let (n, delta_n) = c.geometry[k];
+            let r = radii[p].0;
+            let coefficients = table.get(materials[p].0, c.wall_material[wall]);
+            energy += contact_elastic_energy(coefficients, r, delta_n, c.shear[k]);
+            if let Some(m) = c.rolling.get(k) {
+                let point = ContactPoint { n, delta_n, r_star: r, m_star: 0.0, v_rel: DVec3::ZERO, v_damp: DVec3::ZERO };
+                energy += SpinSprings::at(coefficients, law, &point, c.normal[k], r).energy(m);
+            }
+        }
+    }
+    energy
 }
 
 /// The particle's state as the wall kernel needs it.
@@ -337,7 +379,7 @@ struct Slots<'a> {
     force: &'a mut [DVec3],
     geometry: &'a mut [(DVec3, f64)],
     /// Rolling moments (empty unless kept).
-    rolling: &'a mut [DVec3],
+    rolling: &'a mut [ContactMoments],
 }
 
 /// What every particle's wall evaluation shares within one step.
@@ -374,7 +416,7 @@ impl WallStep<'_> {
                 Some(RollingModel::ConstantTorque) => rolling_load += coefficients.rolling_friction * res.normal.max(0.0),
                 // R_r = R against a wall; walls do not spin.
                 Some(RollingModel::ElasticPlastic) => {
-                    torque -= RollingSpring::at(coefficients, &self.law, &point, res.normal, b.r).update(n, b.w, &mut moments[slot], self.dt);
+                    torque -= SpinSprings::at(coefficients, &self.law, &point, res.normal, b.r).update(n, b.w, &mut moments[slot], self.dt);
                 }
                 None => {}
             }
@@ -467,7 +509,9 @@ impl Plugin for WallContactPlugin {
     }
     fn reason(&self) -> String {
         let moving = self.walls.iter().filter(|w| w.velocity != DVec3::ZERO).count();
-        format!("{} walls ({} moving)", self.walls.len(), moving)
+        let removed = self.walls.iter().filter(|w| w.remove_at.is_some()).count();
+        let removed = if removed > 0 { format!(", {removed} removed during the run") } else { String::new() };
+        format!("{} walls ({} moving{removed})", self.walls.len(), moving)
     }
     fn energy_input(&self) -> bool {
         self.walls.iter().any(|w| w.velocity != DVec3::ZERO)
@@ -502,6 +546,9 @@ impl Plugin for WallContactPlugin {
             ContactLosses::register::<WallEnergy>(&mut terms, self.config.rolling.is_some());
             if self.energy_input() {
                 terms.register("input", Account::Input, |w| w.resource::<WallEnergy>().input);
+            }
+            if self.walls.iter().any(|w| w.remove_at.is_some()) {
+                terms.register("wall_removed", Account::Lost, |w| w.resource::<WallContacts>().released);
             }
             world.init_resource::<WallEnergy>();
             schedule.add_systems(accrue_wall_energy.run_if(stepping).in_set(DiagnosticsSystems::Terms));

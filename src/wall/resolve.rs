@@ -16,7 +16,7 @@ pub fn resolve_walls(specs: &[WallSpec], materials: &MaterialTable, base: &Path,
     for (w, spec) in specs.iter().enumerate() {
         let material = materials.index_of(&spec.material, "a wall", src, &[At::Field("walls"), At::Item(w), At::Field("material")])?;
         let shape = resolve_shape(&spec.shape, src, base, w)?;
-        walls.push(Wall { name: spec.name.clone().unwrap_or_else(|| format!("wall{w}")), material, shape, velocity: spec.velocity });
+        walls.push(Wall { name: spec.name.clone().unwrap_or_else(|| format!("wall{w}")), material, shape, velocity: spec.velocity, remove_at: spec.remove_at });
     }
     Ok(walls)
 }

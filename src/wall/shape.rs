@@ -219,6 +219,16 @@ pub struct Wall {
     pub shape: WallShape,
     /// Prescribed velocity, m/s.
     pub velocity: DVec3,
+    /// Time from which the wall is gone, s.
+    pub remove_at: Option<f64>,
+}
+
+impl Wall {
+    /// The wall still stands at time `t`.
+    #[inline]
+    pub fn stands_at(&self, t: f64) -> bool {
+        self.remove_at.is_none_or(|r| t < r)
+    }
 }
 
 #[cfg(test)]
