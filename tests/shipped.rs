@@ -1,0 +1,36 @@
+//! Every shipped scenario and sweep file resolves as it stands (the format moves; a file
+//! that no longer loads would only be found by the user who runs it).
+
+use std::path::{Path, PathBuf};
+
+fn ron_files(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            out.extend(ron_files(&path));
+        } else if path.extension().is_some_and(|e| e == "ron") {
+            out.push(path);
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn every_shipped_scenario_resolves() {
+    let files = ron_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios"));
+    assert!(files.len() >= 10, "{files:?}");
+    for f in &files {
+        flexdem::Scene::load(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+    }
+}
+
+#[test]
+fn every_shipped_sweep_resolves() {
+    let files = ron_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps"));
+    assert!(files.len() >= 10, "{files:?}");
+    for f in &files {
+        flexdem::sweep::Sweep::load(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+    }
+}
