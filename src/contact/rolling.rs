@@ -24,7 +24,8 @@ pub enum RollingModel {
     /// EDEM's constant directional torque (the default, as in the reference study).
     #[default]
     ConstantTorque,
-    /// A rolling spring with a plastic limit (Ai et al. 2011, LIGGGHTS `epsd2`).
+    /// Rolling and twisting springs with plastic limits (Ai et al. 2011, LIGGGHTS `epsd2`;
+    /// Marshall 2009, LAMMPS `twisting marshall`).
     ElasticPlastic,
 }
 

@@ -103,7 +103,7 @@ pub struct Solver {
     pub friction_limit: crate::contact::FrictionLimit,
     /// The rolling resistance where an interaction has `rolling_friction` > 0:
     /// `ConstantTorque` (default, EDEM's, as in the reference study) or `ElasticPlastic`
-    /// (a rolling spring with a plastic limit, Ai et al. 2011; `contact::rolling`).
+    /// (rolling and twisting springs with plastic limits; `contact::rolling`).
     #[serde(default)]
     pub rolling_model: crate::contact::rolling::RollingModel,
     /// The velocity the contact dashpots act with: `HalfStep` (default, v(n+½)) or
