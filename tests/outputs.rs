@@ -157,3 +157,22 @@ fn run_until_stops_at_the_given_time() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("--until 0.02 s") && stderr.contains("duration (0.01 s"), "{stderr}");
 }
+
+/// Without a terminal the run logs a progress line every 5 % with t / T, the kinetic energy
+/// and the contacts, and for a bonded scene a second line with the bonds, the largest
+/// tension and the broken ones; every line fits 80 columns.
+#[test]
+fn the_progress_lines_name_the_bonds_and_fit_80_columns() {
+    let out = common::fresh_dir("outputs-progress").join("run");
+    let (code, stderr) = common::flexdem(&["run", "scenarios/net_catch.ron", "--out", out.to_str().unwrap(), "--steps", "2000"]);
+    assert_eq!(code, 0, "{stderr}");
+    let progress: Vec<&str> = stderr.lines().filter(|l| l.contains("s to go")).collect();
+    let bonds: Vec<&str> = stderr.lines().filter(|l| l.contains("bonds, largest tension")).collect();
+    println!("{}\n{}", progress[0], bonds[0]);
+    assert_eq!(progress.len(), 20, "a line every 5 %:\n{stderr}");
+    assert_eq!(bonds.len(), 20, "each with its bond line:\n{stderr}");
+    assert!(bonds.iter().all(|l| l.contains(" 0 broken")), "nothing breaks in 2000 steps");
+    for l in progress.iter().chain(&bonds) {
+        assert!(l.chars().count() <= 80, "{} columns: {l}", l.chars().count());
+    }
+}

@@ -131,19 +131,27 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>) -> 
     ExitCode::SUCCESS
 }
 
-/// `  35 %  t = 0.2100 / 0.6000 s  10 s, 18 s to go  E_k 1.23e3 J  340 contacts` (< 80 columns).
+/// `  35 %  t = 0.2100 / 0.6000 s  10 s, 18 s to go  E_k 1.23e3 J  340 contacts` (< 80
+/// columns), and with bonds a second line: `        9740 bonds, largest tension 1.336e3 N, 0 broken`.
 fn progress_line(sim: &mut Simulation, total: u64, end_time: f64, elapsed: f64) -> String {
     let clock = sim.clock();
     let g = flexdem::diagnostics::global_sample(&mut sim.world);
     let to_go = elapsed * (total - clock.step) as f64 / clock.step.max(1) as f64;
-    format!(
+    let mut line = format!(
         "{:>3.0} %  t = {} / {} s  {elapsed:.0} s, {to_go:.0} s to go  E_k {:.3e} J  {} contacts",
         100.0 * clock.step as f64 / total as f64,
         seconds(clock.time, end_time),
         seconds(end_time, end_time),
         g.kinetic_translational + g.kinetic_rotational,
         g.contacts + g.wall_contacts
-    )
+    );
+    if sim.world.contains_resource::<flexdem::bond::BondTypes>() {
+        let mut bonds = sim.world.query::<&flexdem::bond::BondState>();
+        let (count, tension) = bonds.iter(&sim.world).fold((0usize, 0.0f64), |(n, t), b| (n + 1, t.max(-b.loads.f_n)));
+        let broken = sim.world.get_resource::<flexdem::bond::BrokenBonds>().map_or(0, |b| b.0.len());
+        line.push_str(&format!("\n        {count} bonds, largest tension {tension:.3e} N, {broken} broken"));
+    }
+    line
 }
 
 /// A time of a run that ends at `end`, s: four decimals, or four digits in exponent form
