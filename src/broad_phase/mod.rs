@@ -122,6 +122,13 @@ pub fn carry_over<K: Ord>(old: &[K], old_start: &[u32], new: &[K], new_start: &[
     out
 }
 
+/// Per-entry state (a contact history) moved to the entries of a rebuilt list: `carried[k]`
+/// is the entry's old index ([`carry_over`]), or [`NEW_PAIR`] for a new entry, which starts
+/// from the default.
+pub fn carried<T: Copy + Default>(carried: &[u32], history: &[T]) -> Vec<T> {
+    carried.iter().map(|&k| if k == NEW_PAIR { T::default() } else { history[k as usize] }).collect()
+}
+
 /// Rebuilds the neighbour list when it is stale.
 pub fn update_neighbor_list(mut list: ResMut<NeighborList>, particles: Query<(&Position, &Radius), With<Particle>>) {
     let Some((positions, radii)) = single_table(particles.contiguous_iter().expect("dense particle table")) else {

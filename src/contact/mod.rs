@@ -15,7 +15,7 @@ pub mod rolling;
 
 pub use hertz_mindlin::{contact_dissipation, hertz_mindlin, ContactForce, ContactLaw, ContactPoint, FrictionLimit, NormalForceClip, SlidingSpring};
 
-use crate::broad_phase::{NeighborList, NEW_PAIR};
+use crate::broad_phase::{carried, NeighborList};
 use crate::world::components::*;
 use crate::world::material::InteractionTable;
 use crate::world::table::{single_table, split_by_chunks, split_by_chunks_or_empty, ForceQuery, CHUNK};
@@ -71,11 +71,10 @@ impl PairContacts {
         }
         // Both the history and the touching flag follow the pair to its new index: a pair
         // that separates in the rebuild step must still find its old `normal` to clear.
-        let carry = |k: u32| k != NEW_PAIR;
-        self.shear = list.carried_from.iter().map(|&k| if carry(k) { self.shear[k as usize] } else { DVec3::ZERO }).collect();
-        self.normal = list.carried_from.iter().map(|&k| if carry(k) { self.normal[k as usize] } else { 0.0 }).collect();
+        self.shear = carried(&list.carried_from, &self.shear);
+        self.normal = carried(&list.carried_from, &self.normal);
         if self.keeps_rolling {
-            self.rolling = list.carried_from.iter().map(|&k| if carry(k) { self.rolling[k as usize] } else { ContactMoments::default() }).collect();
+            self.rolling = carried(&list.carried_from, &self.rolling);
         }
         let n = list.pairs.len();
         self.output.resize(n, PairOutput::default());

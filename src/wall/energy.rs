@@ -6,12 +6,12 @@ use super::{Wall, WallContacts, WallIndex};
 use crate::contact::energy::ContactLosses;
 use crate::contact::hertz_mindlin::contact_elastic_energy;
 use crate::contact::rolling::{rolling_dissipation, RollingModel, SpinSprings};
-use crate::contact::{contact_dissipation, ContactConfig, ContactPoint};
+use crate::contact::{contact_dissipation, ContactConfig, ContactLaw, ContactPoint};
 use crate::world::kicks::HalfKicks;
 use super::predicted;
 use crate::world::components::{MaterialIndex, Particle, ParticleId, Radius};
 use crate::world::energy::Bodies;
-use crate::world::material::InteractionTable;
+use crate::world::material::{InteractionTable, PairCoefficients};
 use crate::world::time::StepParams;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -31,6 +31,21 @@ impl AsRef<ContactLosses> for WallEnergy {
     }
 }
 
+/// Elastic energy held by wall candidate `k` of a particle of radius `r` (0 when it does not
+/// touch): its Hertz and tangential springs, and its rolling and twisting springs if kept, J.
+pub fn candidate_elastic_energy(walls: &WallContacts, k: usize, r: f64, c: &PairCoefficients, law: &ContactLaw) -> f64 {
+    if walls.normal[k] == 0.0 {
+        return 0.0;
+    }
+    let (n, delta_n) = walls.geometry[k];
+    let mut energy = contact_elastic_energy(c, r, delta_n, walls.shear[k]);
+    if let Some(m) = walls.rolling.get(k) {
+        let point = ContactPoint { n, delta_n, r_star: r, m_star: 0.0, v_rel: DVec3::ZERO, v_damp: DVec3::ZERO };
+        energy += SpinSprings::at(c, law, &point, walls.normal[k], r).energy(m);
+    }
+    energy
+}
+
 /// Elastic energy in the touching particle–wall contacts, J.
 pub fn wall_elastic_energy(world: &mut World) -> f64 {
     if !world.contains_resource::<WallContacts>() {
@@ -45,15 +60,8 @@ pub fn wall_elastic_energy(world: &mut World) -> f64 {
     let mut energy = 0.0;
     for (p, &(r, material)) in by_id.iter().enumerate().take(walls.start.len().saturating_sub(1)) {
         for k in walls.start[p] as usize..walls.start[p + 1] as usize {
-            if walls.normal[k] != 0.0 {
-                let c = table.get(material, walls.wall_material[walls.keys[k].0 as usize]);
-                energy += contact_elastic_energy(c, r, walls.geometry[k].1, walls.shear[k]);
-                if let Some(m) = walls.rolling.get(k) {
-                    let (n, delta_n) = walls.geometry[k];
-                    let point = ContactPoint { n, delta_n, r_star: r, m_star: 0.0, v_rel: DVec3::ZERO, v_damp: DVec3::ZERO };
-                    energy += SpinSprings::at(c, &law, &point, walls.normal[k], r).energy(m);
-                }
-            }
+            let c = table.get(material, walls.wall_material[walls.keys[k].0 as usize]);
+            energy += candidate_elastic_energy(walls, k, r, c, &law);
         }
     }
     energy

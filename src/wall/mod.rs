@@ -22,10 +22,9 @@ pub use shape::{TriMesh, Wall, WallOffset, WallShape};
 pub use penetration::WallPenetration;
 pub use stl::parse_stl;
 
-use crate::broad_phase::{carry_over, grid::max_displacement_sq, group_starts, NeighborList, NEW_PAIR};
+use crate::broad_phase::{carried, carry_over, grid::max_displacement_sq, group_starts, NeighborList};
 use crate::world::components::*;
 use crate::contact::rolling::{rolling_torque, ContactMoments, RollingModel, SpinSprings};
-use crate::contact::hertz_mindlin::contact_elastic_energy;
 use crate::contact::{hertz_mindlin, ContactConfig, ContactLaw, ContactPoint};
 use crate::world::material::InteractionTable;
 use crate::world::table::{single_table, split_by_chunks, split_by_chunks_or_empty, ForceQuery, CHUNK};
@@ -136,13 +135,10 @@ impl WallContacts {
         let flat: Vec<(u32, (u16, u32))> = lists.concat();
         let start = group_starts(n, flat.iter().map(|c| c.0));
         let keys: Vec<(u16, u32)> = flat.iter().map(|c| c.1).collect();
-        let carried = carry_over(&self.keys, &self.start, &keys, &start);
-        fn carry<T: Copy + Default>(carried: &[u32], history: &[T]) -> Vec<T> {
-            carried.iter().map(|&k| if k == NEW_PAIR { T::default() } else { history[k as usize] }).collect()
-        }
-        self.shear = carry(&carried, &self.shear);
+        let moved = carry_over(&self.keys, &self.start, &keys, &start);
+        self.shear = carried(&moved, &self.shear);
         if self.keeps_rolling {
-            self.rolling = carry(&carried, &self.rolling);
+            self.rolling = carried(&moved, &self.rolling);
         }
         self.normal = vec![0.0; keys.len()];
         self.force = vec![DVec3::ZERO; keys.len()];
@@ -343,16 +339,8 @@ fn removed_walls_energy(c: &WallContacts, walls: &[(&Wall, DVec3)], radii: &[Rad
     for p in 0..c.start.len().saturating_sub(1) {
         for k in c.start[p] as usize..c.start[p + 1] as usize {
             let wall = c.keys[k].0 as usize;
-            if c.normal[k] == 0.0 || !gone[wall] {
-                continue;
-            }
-            let (n, delta_n) = c.geometry[k];
-            let r = radii[p].0;
-            let coefficients = table.get(materials[p].0, c.wall_material[wall]);
-            energy += contact_elastic_energy(coefficients, r, delta_n, c.shear[k]);
-            if let Some(m) = c.rolling.get(k) {
-                let point = ContactPoint { n, delta_n, r_star: r, m_star: 0.0, v_rel: DVec3::ZERO, v_damp: DVec3::ZERO };
-                energy += SpinSprings::at(coefficients, law, &point, c.normal[k], r).energy(m);
+            if gone[wall] {
+                energy += energy::candidate_elastic_energy(c, k, radii[p].0, table.get(materials[p].0, c.wall_material[wall]), law);
             }
         }
     }
