@@ -45,3 +45,27 @@ fn a_folder_flexdem_did_not_write_is_refused_and_left_alone() {
     assert_eq!(std::fs::read_to_string(dir.join("thesis.tex")).unwrap(), "months of work");
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "nothing was written");
 }
+
+/// Running the copy an earlier run kept (`runs/<name>/scenario.ron`) replaces that run's
+/// folder, the copy in it included, and keeps the scenario. Before, the folder was emptied
+/// first and the copy could no longer be read: the run stopped after deleting it.
+#[test]
+fn the_scenario_copy_of_an_earlier_run_runs_again() {
+    let dir = fresh_dir("run-folder-rerun");
+    let text = std::fs::read_to_string(SCENARIO).unwrap().replace("name: \"first\"", "name: \"rerun\"");
+    let first = dir.join("first.ron");
+    std::fs::write(&first, &text).unwrap();
+    let out = dir.join("runs").join("rerun");
+    let run_in = |scenario: &std::path::Path| {
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_flexdem"))
+            .args(["run", scenario.to_str().unwrap(), "--steps", "100"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        (status.status.code(), String::from_utf8_lossy(&status.stderr).to_string())
+    };
+    assert_eq!(run_in(&first).0, Some(0));
+    let (code, stderr) = run_in(&out.join("scenario.ron"));
+    assert_eq!(code, Some(0), "{stderr}");
+    assert_eq!(std::fs::read_to_string(out.join("scenario.ron")).unwrap(), text, "the copy survives its own re-run");
+}

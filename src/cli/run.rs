@@ -15,6 +15,14 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>) -> 
         eprintln!("warning: cannot catch SIGINT/SIGTERM ({e}): a Ctrl-C will lose the end of the outputs");
         Default::default()
     });
+    // Read before the folder is emptied: the scenario may be an earlier run's copy in it.
+    let text = match std::fs::read(scenario) {
+        Ok(text) => text,
+        Err(e) => {
+            eprintln!("error: cannot read {}: {e}", scenario.display());
+            return ExitCode::from(2);
+        }
+    };
     match run_folder::prepare(&scene.out_dir, chosen) {
         Ok(Some(warning)) => eprintln!("{warning}"),
         Ok(None) => {}
@@ -33,7 +41,7 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>) -> 
     };
     sim.stop_on(stop);
     let total = steps.unwrap_or(sim.total_steps);
-    let record = RunRecord { scenario, name: &scene.name, threads: rayon::current_num_threads(), dt: scene.dt, steps: total };
+    let record = RunRecord { scenario, text: &text, name: &scene.name, threads: rayon::current_num_threads(), dt: scene.dt, steps: total };
     if let Err(e) = run_folder::start(&scene.out_dir, &record) {
         eprintln!("error: {e}");
         return ExitCode::from(4);

@@ -40,6 +40,8 @@ pub fn prepare(dir: &Path, chosen: bool) -> Result<Option<String>, String> {
 pub struct RunRecord<'a> {
     /// The scenario file.
     pub scenario: &'a Path,
+    /// Its text, read before the folder was emptied.
+    pub text: &'a [u8],
     /// The scenario's name.
     pub name: &'a str,
     /// Worker threads.
@@ -50,10 +52,10 @@ pub struct RunRecord<'a> {
     pub steps: u64,
 }
 
-/// Copies the scenario into `dir` (as `scenario.ron`) and starts its `run.log`.
+/// Writes the scenario's text into `dir` (as `scenario.ron`) and starts its `run.log`.
 pub fn start(dir: &Path, run: &RunRecord) -> Result<(), String> {
     fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    fs::copy(run.scenario, dir.join("scenario.ron")).map_err(|e| format!("cannot copy {} into {}: {e}", run.scenario.display(), dir.display()))?;
+    fs::write(dir.join("scenario.ron"), run.text).map_err(|e| format!("cannot write {}: {e}", dir.join("scenario.ron").display()))?;
     let command: Vec<String> = std::env::args().collect();
     let text = format!(
         "flexdem {} (commit {COMMIT})\ncommand: {}\nscenario: {} ({}, copied to scenario.ron)\nthreads: {}\ndt: {:e} s\nsteps: {}\n",
