@@ -8,6 +8,7 @@
 
 pub mod bond;
 pub mod broad_phase;
+pub mod checkpoint;
 pub mod contact;
 pub mod diagnostics;
 pub mod dissipator;

@@ -34,6 +34,14 @@ enum Command {
         /// Stop at this simulated time, s, instead of the scenario's duration.
         #[arg(long)]
         until: Option<f64>,
+        /// Continue from a checkpoint (written by a `Checkpoint` output, or every 10 % of a
+        /// long run): the scenario must match the one that wrote it, except its duration,
+        /// outputs and generators that had not started.
+        #[arg(long, value_name = "FILE", conflicts_with = "resume")]
+        restart: Option<PathBuf>,
+        /// Continue an interrupted run from the newest checkpoint in its folder.
+        #[arg(long)]
+        resume: bool,
     },
     /// Error against run time: run a sweep file's settings (time step, stiffness, skin) and
     /// report each observable's error, the wall time and the cheapest setting within tolerance.
@@ -141,7 +149,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Check { .. } => cli::check::check(&scene),
         Command::Calibrate { .. } | Command::Estimate { .. } | Command::Plot { .. } | Command::Sweep { .. } => unreachable!("handled above"),
-        Command::Run { out, threads, steps, until, .. } => {
+        Command::Run { out, threads, steps, until, restart, resume, .. } => {
             let chosen = out.is_some();
             if let Some(out) = out {
                 scene.out_dir = out;
@@ -168,7 +176,12 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            pool.install(|| cli::run::run(&scene, &path, chosen, steps))
+            let from = match (restart, resume) {
+                (Some(file), _) => Some(cli::run::From::Restart(file)),
+                (None, true) => Some(cli::run::From::Resume),
+                (None, false) => None,
+            };
+            pool.install(|| cli::run::run(&scene, &path, chosen, steps, from))
         }
     }
 }

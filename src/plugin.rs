@@ -4,6 +4,7 @@
 //! pipeline, `src/scenario/resolve.rs`; `flexdem check` prints every enabled plugin with
 //! its reason and its bound on the time step.
 
+use crate::checkpoint::state::RunState;
 use crate::world::index::Index;
 use crate::world::series::Diagnostic;
 use crate::world::stability::StepBound;
@@ -57,6 +58,9 @@ pub trait Plugin: Send + Sync {
     /// Inserts resources and adds systems (each inside one [`crate::schedule::Stage`] or
     /// one of its sub-sets).
     fn build(&self, ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String>;
+    /// Declares the run state it owns: what a checkpoint saves of its resources and
+    /// entities, and how a restart puts it back (configuration is built again instead).
+    fn run_state(&self, _state: &mut RunState) {}
     /// Creates the plugin's output files, before the first step (never by `flexdem check`).
     /// An error names the file and why it cannot be written.
     fn open_outputs(&self, _world: &mut World) -> Result<(), String> {

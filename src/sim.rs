@@ -1,5 +1,7 @@
 //! A runnable simulation: the ECS world and the step schedule the plugins built for a scene.
 
+use crate::checkpoint::state::RunState;
+use crate::checkpoint::{Checkpoint, CheckpointPlan};
 use crate::world::components::*;
 use crate::interrupt::{signal_name, StopRequest};
 use crate::output::WriteFailure;
@@ -109,6 +111,12 @@ pub struct Simulation {
     plugins: Vec<Arc<dyn Plugin>>,
     /// Asks [`Simulation::run_steps`] to stop between two steps.
     stop: StopRequest,
+    /// The run state every plugin declared (what a checkpoint holds).
+    state: RunState,
+    /// When [`Simulation::run_steps`] writes checkpoints (in the run folder).
+    plan: Option<CheckpointPlan>,
+    /// The plan once writing is on, with the scenario text the checkpoints hold.
+    checkpoints: Option<(CheckpointPlan, String)>,
 }
 
 impl Simulation {
@@ -145,8 +153,11 @@ impl Simulation {
             plugins: &scene.plugins,
         };
         let mut enabled = Vec::new();
+        let mut state = RunState::default();
+        crate::checkpoint::particles::declare(&mut state);
         for plugin in &scene.plugins {
             plugin.build(&ctx, &mut world, &mut schedule)?;
+            plugin.run_state(&mut state);
             enabled.push((plugin.name(), plugin.reason()));
         }
         schedule.initialize(&mut world).map_err(|e| format!("the step schedule is inconsistent: {e}"))?;
@@ -158,7 +169,75 @@ impl Simulation {
             spawn_times: scene.spawn_times.clone(),
             plugins: scene.plugins.clone(),
             stop: StopRequest::default(),
+            state,
+            plan: scene.checkpoints.as_ref().map(|p| p.inside(&scene.out_dir)),
+            checkpoints: None,
         })
+    }
+
+    /// Builds the scene, puts the checkpoint's run state into it and opens the outputs (the
+    /// series CSV and the broken-bond log start with the run so far): ready to continue
+    /// where the checkpoint was written. The caller has checked that the checkpoint's
+    /// scenario fits this scene ([`crate::checkpoint::compat`]).
+    pub fn restart(scene: &Scene, checkpoint: &Checkpoint) -> Result<Self, String> {
+        if checkpoint.dt.to_bits() != scene.dt.to_bits() {
+            return Err(format!(
+                "the checkpoint was written with a time step of {:e} s, this scene steps {:e} s: a restart keeps the step (set solver.dt: Fixed({:e}))",
+                checkpoint.dt, scene.dt, checkpoint.dt
+            ));
+        }
+        let mut sim = Self::build(scene)?;
+        sim.state.restore(&mut sim.world, &checkpoint.sections)?;
+        for plugin in &sim.plugins {
+            plugin.open_outputs(&mut sim.world)?;
+        }
+        Ok(sim)
+    }
+
+    /// The run state now, as a checkpoint holding `scenario` (the scenario file's text).
+    pub fn checkpoint(&mut self, scenario: &str) -> Result<Checkpoint, String> {
+        let sections = self.state.save(&mut self.world)?;
+        let clock = self.clock();
+        Ok(Checkpoint::new(scenario, clock.step, clock.time, self.world.resource::<StepParams>().dt, sections))
+    }
+
+    /// From now on, [`Simulation::run_steps`] writes the scene's checkpoints (holding
+    /// `scenario`, the scenario file's text), if it has any.
+    pub fn write_checkpoints(&mut self, scenario: &str) {
+        self.checkpoints = self.plan.clone().map(|plan| (plan, scenario.to_owned()));
+    }
+
+    /// The folder checkpoints go to, if the scene writes any.
+    pub fn checkpoint_dir(&self) -> Option<&std::path::Path> {
+        self.plan.as_ref().map(|p| p.dir.as_path())
+    }
+
+    /// The checkpoint of the run's last step (its end, `--until`, a stop by a signal), unless
+    /// the run stopped on a refused state (a penetration, an overlapping batch) or one was
+    /// written at this step already.
+    fn checkpoint_at_end(&mut self) -> Result<(), String> {
+        let Some((plan, text)) = &self.checkpoints else { return Ok(()) };
+        let refused = self.world.get_resource::<crate::wall::WallPenetration>().is_some_and(|p| p.stopped.is_some())
+            || self.world.get_resource::<crate::spawn::SpawnCheck>().is_some_and(|c| c.refused.is_some());
+        let step = self.clock().step;
+        if refused || step == 0 || plan.steps.due(step) {
+            return Ok(());
+        }
+        let (plan, text) = (plan.clone(), text.clone());
+        plan.write(&self.checkpoint(&text)?)
+    }
+
+    /// Writes the checkpoint due at this step, if one is.
+    fn checkpoint_if_due(&mut self) -> Result<(), RunError> {
+        let Some((plan, _)) = &self.checkpoints else { return Ok(()) };
+        let clock = self.clock();
+        if clock.step == 0 || !plan.steps.due(clock.step) {
+            return Ok(());
+        }
+        let (plan, text) = self.checkpoints.take().expect("present");
+        let written = self.checkpoint(&text).and_then(|c| plan.write(&c));
+        self.checkpoints = Some((plan, text));
+        written.map_err(|message| RunError::Output { message, step: clock.step, time: clock.time })
     }
 
     /// Runs one step.
@@ -215,6 +294,7 @@ impl Simulation {
                 return Err(RunError::Interrupted { signal, step: clock.step, time: clock.time });
             }
             self.step()?;
+            self.checkpoint_if_due()?;
             progress(self.world.resource::<Clock>());
         }
         Ok(())
@@ -228,6 +308,10 @@ impl Simulation {
         let (mut written, mut errors) = (Vec::new(), Vec::new());
         let sound = self.world.get_resource::<Blowup>().is_none_or(|b| b.0.is_none());
         if sound && self.outputs_written().is_ok() {
+            // Before the last row, which a run that went on would not have at this step.
+            if let Err(e) = self.checkpoint_at_end() {
+                errors.push(e);
+            }
             if let Err(e) = self.sample() {
                 errors.push(e.to_string());
             }
@@ -237,6 +321,9 @@ impl Simulation {
                 Ok(files) => written.extend(files),
                 Err(e) => errors.push(e),
             }
+        }
+        if let Some((plan, _)) = &self.checkpoints {
+            written.extend(crate::checkpoint::written(&plan.dir));
         }
         if errors.is_empty() { Ok(written) } else { Err(errors.join("; ")) }
     }

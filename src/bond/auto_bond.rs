@@ -5,7 +5,7 @@ use crate::broad_phase::grid::find_pairs;
 use glam::DVec3;
 
 /// A resolved auto-bonding rule.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AutoBond {
     /// The two material indices.
     pub materials: (u16, u16),

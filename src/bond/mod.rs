@@ -32,7 +32,7 @@ use parallel_bond::{bond_action, bond_stresses, fails, update_parallel_bond, Bon
 use rayon::prelude::*;
 
 /// A bond between the particles in table rows `i` and `j` (= their [`ParticleId`]s).
-#[derive(Component, Clone, Copy, Debug, PartialEq)]
+#[derive(Component, Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[require(BondState, BondForce)]
 pub struct Bond {
     /// First particle.
@@ -50,7 +50,7 @@ pub struct Bond {
 }
 
 /// Loads stored in a bond (what it exerts follows from them: [`parallel_bond::bond_action`]).
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BondState {
     /// Stored force and moments.
     pub loads: BondLoads,
@@ -58,7 +58,7 @@ pub struct BondState {
 
 /// What a bond exerts this step, from its stored loads ([`parallel_bond::bond_action`]);
 /// written by the update, summed per particle by [`apply_bond_forces`].
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BondForce(pub BondAction);
 
 /// Bond table rows whose stresses reached their strength in this step's update, ascending;
@@ -76,7 +76,7 @@ pub struct BondTypes {
 }
 
 /// A bond that broke.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BrokenBond {
     /// Simulated time, s.
     pub time: f64,
@@ -97,7 +97,7 @@ pub struct BrokenBond {
 }
 
 /// Every broken bond, in order of failure.
-#[derive(Resource, Clone, Debug, Default)]
+#[derive(Resource, Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct BrokenBonds(pub Vec<BrokenBond>);
 
 /// Bonds of each particle (bond table rows), for the deterministic force sum.

@@ -25,7 +25,7 @@ pub struct BondParams {
 }
 
 /// Section properties of a bond of radius R_B: A = π R_B², J = π R_B⁴ / 2, I = J / 2.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Section {
     /// Bond radius R_B, m.
     pub radius: f64,
@@ -46,7 +46,7 @@ impl Section {
 }
 
 /// Forces and moments stored in a bond.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BondLoads {
     /// Normal force, compression positive, N.
     pub f_n: f64,
@@ -80,7 +80,7 @@ pub struct BondKinematics {
 }
 
 /// Force and torques a bond exerts this step.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BondAction {
     /// Force on j, N (i receives −force).
     pub force_on_j: DVec3,
@@ -150,7 +150,7 @@ pub fn elastic_energy(p: &BondParams, s: &Section, loads: &BondLoads) -> f64 {
 }
 
 /// Which criterion broke a bond.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum BreakCriterion {
     /// σ_max ≥ σ_c.
     Tension,
@@ -169,7 +169,7 @@ pub fn bond_stresses(s: &Section, loads: &BondLoads) -> (f64, f64) {
 /// A bond's strength as the reciprocal of each load that breaks it alone, so that the
 /// test each step needs neither a square root nor a division (it runs for every bond):
 /// σ_max ≥ σ_c ⇔ |M_t| R_B/(σ_c I) ≥ 1 + F_n/(σ_c A), τ_max ≥ τ_c ⇔ |F_t|/(τ_c A) ≥ 1 − |M_n| R_B/(τ_c J).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Strength {
     /// 1/(σ_c A), 1/N.
     per_tension: f64,

@@ -5,13 +5,14 @@ use super::break_log::{self, write_break_log, BreakLog};
 use super::auto_bond::{auto_bond_pairs, AutoBond};
 use super::resolve::ResolvedBondTypes;
 use super::stability::bond_time_step;
-use super::{apply_bond_forces, break_bonds, elastic_energy, formation, update_bonds, Bond, BondState, BondTopology, BondTypes, BrokenBonds, FailingBonds};
+use super::{apply_bond_forces, break_bonds, elastic_energy, formation, update_bonds, Bond, BondForce, BondState, BondTopology, BondTypes, BrokenBonds, FailingBonds};
 use crate::world::energy::{Account, EnergyTerms};
 use crate::plugin::{BuildCtx, Plugin};
 use crate::schedule::{OutputSystems, PostForceSystems, SpawnSystems, Stage};
 use crate::world::components::{Particle, ParticleBundle};
 use crate::world::stability::StepBound;
 use crate::world::time::Clock;
+use crate::checkpoint::state::RunState;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 
@@ -71,6 +72,19 @@ impl BondPlugin {
 }
 
 impl Plugin for BondPlugin {
+    fn run_state(&self, state: &mut RunState) {
+        state.custom("bond.bonds", save_bonds, restore_bonds);
+        // The new build's pending bonds: those among particles the checkpoint holds are gone.
+        state.custom("bond.pending", |_| (), |world, ()| {
+            let present = world.query_filtered::<(), With<Particle>>().iter(world).count() as u32;
+            world.resource_mut::<PendingBonds>().0.retain(|(_, bonds)| bonds.iter().any(|b| b.i.max(b.j) >= present));
+            Ok(())
+        });
+        state.part::<formation::PendingAutoBonds, _>("bond.auto_bonds_pending", |p| p.rules.clone(), |p, rules| {
+            p.rules = rules;
+            Ok(())
+        });
+    }
     fn name(&self) -> &'static str {
         "bond"
     }
@@ -99,6 +113,23 @@ impl Plugin for BondPlugin {
         world.resource_mut::<EnergyTerms>().register("bond_elastic", Account::Held, bond_elastic_energy);
         Ok(())
     }
+}
+
+/// Every bond in table order (the order of the force sums).
+fn save_bonds(world: &mut World) -> Vec<(Bond, BondState, BondForce)> {
+    // One table (every bond spawns with the same components): iteration is row order.
+    world.query::<(&Bond, &BondState, &BondForce)>().iter(world).map(|(b, s, f)| (*b, *s, *f)).collect()
+}
+
+/// The saved bonds instead of those the build made, in the saved table order.
+fn restore_bonds(world: &mut World, bonds: Vec<(Bond, BondState, BondForce)>) -> Result<(), String> {
+    let built: Vec<Entity> = world.query_filtered::<Entity, With<Bond>>().iter(world).collect();
+    for e in built {
+        world.despawn(e);
+    }
+    world.spawn_batch(bonds);
+    world.resource_mut::<BondTopology>().stale = true;
+    Ok(())
 }
 
 /// Elastic energy in the bonds, J.
@@ -147,6 +178,9 @@ impl BreakagePlugin {
 }
 
 impl Plugin for BreakagePlugin {
+    fn run_state(&self, state: &mut RunState) {
+        state.resource::<BrokenBonds>("bond.broken");
+    }
     fn name(&self) -> &'static str {
         "breakage"
     }

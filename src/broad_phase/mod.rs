@@ -12,6 +12,7 @@ use crate::world::table::single_table;
 use crate::plugin::{BuildCtx, Plugin};
 use crate::world::index::ParticleSummary;
 use crate::schedule::Stage;
+use crate::checkpoint::state::RunState;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 
@@ -19,7 +20,7 @@ use glam::DVec3;
 pub const NEW_PAIR: u32 = u32::MAX;
 
 /// The Verlet list, as table-row pairs `[searcher, other]` grouped by searcher.
-#[derive(Resource, Debug, Default)]
+#[derive(Resource, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct NeighborList {
     /// Skin distance, m.
     pub skin: f64,
@@ -162,6 +163,16 @@ impl BroadPhasePlugin {
 }
 
 impl Plugin for BroadPhasePlugin {
+    fn run_state(&self, state: &mut RunState) {
+        state.resource_with_config::<NeighborList>("broad_phase.neighbours", |new, saved| {
+            if (new.skin, new.r_min) != (saved.skin, saved.r_min) {
+                // Built for another skin (unstarted generators changed the smallest radius):
+                // rebuilt at the next step.
+                saved.reference.clear();
+            }
+            (saved.skin, saved.r_min) = (new.skin, new.r_min);
+        });
+    }
     fn name(&self) -> &'static str {
         "broad_phase"
     }

@@ -1,15 +1,42 @@
 //! `flexdem run`: the run with its progress, its outputs and its exit code.
 
 use super::run_folder::{self, RunRecord};
+use flexdem::checkpoint::Checkpoint;
 use flexdem::{Scene, Simulation};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::process::ExitCode;
 use std::time::Instant;
 
+/// Where a run starts when not at t = 0.
+pub enum From {
+    /// `--restart FILE`: from that checkpoint, into a fresh run folder.
+    Restart(PathBuf),
+    /// `--resume`: from the newest checkpoint of the run folder, which is kept.
+    Resume,
+}
+
+/// The checkpoint a run starts from, checked against its scenario (an error says what
+/// differs).
+fn starting_point(scene: &Scene, scenario: &Path, from: &From) -> Result<Checkpoint, String> {
+    let file = match from {
+        From::Restart(file) => file.clone(),
+        From::Resume => {
+            let dir = scene.out_dir.join(scene.checkpoints.as_ref().map_or_else(|| PathBuf::from("checkpoints"), |p| p.dir.clone()));
+            flexdem::checkpoint::written(&dir).pop().ok_or_else(|| {
+                format!("--resume: no checkpoint in {} to resume from (a run writes them with a Checkpoint output, or every 10 % when it is long)", dir.display())
+            })?
+        }
+    };
+    let checkpoint = Checkpoint::read(&file)?;
+    flexdem::checkpoint::compat::check(&checkpoint, &file, scenario)?;
+    eprintln!("continuing from {} (step {}, t = {} s, {})", file.display(), checkpoint.step, checkpoint.time, checkpoint.written_by);
+    Ok(checkpoint)
+}
+
 /// Runs `scene` (read from `scenario`) for `steps` (default: its duration) into its output
-/// folder, `chosen` with `--out` or the scenario's own.
-pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>) -> ExitCode {
+/// folder, `chosen` with `--out` or the scenario's own; from a checkpoint if `from` says so.
+pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>, from: Option<From>) -> ExitCode {
     // Installed first: a Ctrl-C while the outputs open still ends the run cleanly.
     let stop = flexdem::interrupt::StopRequest::on_signals().unwrap_or_else(|e| {
         eprintln!("warning: cannot catch SIGINT/SIGTERM ({e}): a Ctrl-C will lose the end of the outputs");
@@ -23,7 +50,17 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>) -> 
             return ExitCode::from(2);
         }
     };
-    match run_folder::prepare(&scene.out_dir, chosen) {
+    // Read before the folder is emptied too: it may be in it.
+    let checkpoint = match from.as_ref().map(|f| starting_point(scene, scenario, f)) {
+        Some(Ok(c)) => Some(c),
+        Some(Err(e)) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+        None => None,
+    };
+    let resuming = matches!(from, Some(From::Resume));
+    match if resuming { Ok(None) } else { run_folder::prepare(&scene.out_dir, chosen) } {
         Ok(Some(warning)) => eprintln!("{warning}"),
         Ok(None) => {}
         Err(e) => {
@@ -32,7 +69,11 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>) -> 
         }
     }
     // Opens every output: one that cannot be created stops here, before the first step.
-    let mut sim = match Simulation::new(scene) {
+    let built = match &checkpoint {
+        Some(c) => Simulation::restart(scene, c),
+        None => Simulation::new(scene),
+    };
+    let mut sim = match built {
         Ok(sim) => sim,
         Err(e) => {
             eprintln!("error: {e}");
@@ -40,6 +81,8 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>) -> 
         }
     };
     sim.stop_on(stop);
+    sim.write_checkpoints(&String::from_utf8_lossy(&text));
+    let first = sim.clock().step;
     let total = steps.unwrap_or(sim.total_steps);
     let record = RunRecord { scenario, text: &text, name: &scene.name, threads: rayon::current_num_threads(), dt: scene.dt, steps: total };
     if let Err(e) = run_folder::start(&scene.out_dir, &record) {
@@ -77,7 +120,7 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>) -> 
             }
         });
         if bar.is_hidden() && result.is_ok() {
-            eprintln!("{}", progress_line(&mut sim, total, end_time, start.elapsed().as_secs_f64()));
+            eprintln!("{}", progress_line(&mut sim, first, total, end_time, start.elapsed().as_secs_f64()));
         }
     }
     bar.finish_and_clear();
@@ -128,7 +171,7 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>) -> 
         clock.step,
         seconds(clock.time, clock.time),
         wall,
-        n * clock.step as f64 / wall
+        n * (clock.step - first) as f64 / wall
     );
     if let Some(list) = sim.world.get_resource::<flexdem::broad_phase::NeighborList>() {
         println!("neighbour list rebuilt {} times (every {:.0} steps on average)", list.generation, clock.step as f64 / list.generation.max(1) as f64);
@@ -141,10 +184,10 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>) -> 
 
 /// `  35 %  t = 0.2100 / 0.6000 s  10 s, 18 s to go  E_k 1.23e3 J  340 contacts` (< 80
 /// columns), and with bonds a second line: `        9740 bonds, largest tension 1.336e3 N, 0 broken`.
-fn progress_line(sim: &mut Simulation, total: u64, end_time: f64, elapsed: f64) -> String {
+fn progress_line(sim: &mut Simulation, first: u64, total: u64, end_time: f64, elapsed: f64) -> String {
     let clock = sim.clock();
     let g = flexdem::diagnostics::global_sample(&mut sim.world);
-    let to_go = elapsed * (total - clock.step) as f64 / clock.step.max(1) as f64;
+    let to_go = elapsed * total.saturating_sub(clock.step) as f64 / clock.step.saturating_sub(first).max(1) as f64;
     let mut line = format!(
         "{:>3.0} %  t = {} / {} s  {elapsed:.0} s, {to_go:.0} s to go  E_k {:.3e} J  {} contacts",
         100.0 * clock.step as f64 / total as f64,

@@ -13,7 +13,7 @@ use crate::world::time::StepParams;
 use bevy_ecs::prelude::*;
 
 /// Energy the contacts have dissipated since the start, J.
-#[derive(Resource, Clone, Copy, Debug, Default)]
+#[derive(Resource, Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct ContactLosses {
     /// By the normal and tangential dashpots.
     pub damping: f64,
@@ -35,7 +35,7 @@ impl ContactLosses {
 }
 
 /// The particle–particle contacts' losses.
-#[derive(Resource, Clone, Copy, Debug, Default)]
+#[derive(Resource, Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct PairLosses(pub ContactLosses);
 
 impl AsRef<ContactLosses> for PairLosses {

@@ -26,13 +26,14 @@ use crate::world::energy::{Account, EnergyTerms};
 use crate::world::kicks::HalfKicks;
 use energy::{accrue_pair_losses, pair_elastic_energy, ContactLosses, PairLosses};
 use crate::world::time::StepParams;
+use crate::checkpoint::state::RunState;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;
 use rolling::{rolling_torque, ContactMoments, RollingModel, SpinSprings};
 
 /// What one touching pair exerts on its second particle, kept for the second pass.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PairOutput {
     /// Force on the first particle, N (the second receives the opposite).
     pub force: DVec3,
@@ -43,7 +44,7 @@ pub struct PairOutput {
 }
 
 /// Per-pair state, aligned with [`NeighborList::pairs`].
-#[derive(Resource, Debug, Default)]
+#[derive(Resource, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct PairContacts {
     generation: u64,
     /// Accumulated tangential displacement δ_t of the second particle relative to the first, m.
@@ -256,6 +257,10 @@ impl ParticleContactPlugin {
 }
 
 impl Plugin for ParticleContactPlugin {
+    fn run_state(&self, state: &mut RunState) {
+        state.resource::<PairContacts>("contact.pairs");
+        state.resource::<PairLosses>("contact.losses");
+    }
     fn name(&self) -> &'static str {
         "particle_contact"
     }

@@ -46,7 +46,7 @@ pub fn rolling_dissipation(mu_r: f64, normal: f64, r: f64, w_half: DVec3, w_now:
 
 /// The moments an elastic-plastic contact holds: rolling (in the tangent plane) and twisting
 /// (about the normal), the torques on its second sphere (the first receives the opposite).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactMoments {
     /// Rolling moment M_r, N·m.
     pub rolling: DVec3,

@@ -65,6 +65,22 @@ pub enum OutputSpec {
         #[serde(default, deserialize_with = "non_negative_list")]
         times: Vec<f64>,
     },
+    /// Checkpoints: the whole run state in `dir/step_<step>.checkpoint`, every `interval` s,
+    /// at `times` and at the run's last step (its end, `--until`, a Ctrl-C); `flexdem run
+    /// SCENARIO --restart FILE` continues from one, bit for bit. Without this output, a run
+    /// longer than about a minute writes one every 10 % of its duration and at its end, and
+    /// keeps the newest (`flexdem run SCENARIO --resume` continues from it).
+    Checkpoint {
+        /// Folder inside the run folder (default `checkpoints`).
+        #[serde(default = "checkpoint_dir")]
+        dir: String,
+        /// One every this many seconds of simulated time.
+        #[serde(default, deserialize_with = "positive_opt")]
+        interval: Option<f64>,
+        /// One at each of these times too, s (each at the nearest step).
+        #[serde(default, deserialize_with = "non_negative_list")]
+        times: Vec<f64>,
+    },
     /// A Rerun recording (`.rrd`): particles, bonds, walls and the series, one frame per
     /// interval of simulated time. Open it with `rerun FILE.rrd` (README).
     Rrd {
@@ -169,6 +185,10 @@ pub enum SeriesSpec {
 
 fn dump_dir() -> String {
     "dump".to_owned()
+}
+
+fn checkpoint_dir() -> String {
+    "checkpoints".to_owned()
 }
 
 fn rest_speed() -> f64 {

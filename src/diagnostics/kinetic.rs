@@ -3,6 +3,7 @@
 
 use crate::world::energy::kinetic_energy;
 use super::{for_each_target_contact, Column, Diagnostic, Targets};
+use crate::world::series::{decode_state, encode_state};
 use crate::world::components::*;
 use crate::world::time::Clock;
 use bevy_ecs::prelude::*;
@@ -67,5 +68,14 @@ impl Diagnostic for GroupKinetic {
             None => (f64::NAN, f64::NAN),
         };
         vec![trans, rot, w_k, time]
+    }
+
+    fn save_state(&self) -> Vec<u8> {
+        encode_state(&(self.previous, self.impact))
+    }
+
+    fn restore_state(&mut self, state: &[u8]) -> Result<(), String> {
+        (self.previous, self.impact) = decode_state(&self.name, state)?;
+        Ok(())
     }
 }

@@ -48,4 +48,13 @@ impl Diagnostic for EnergyLedger {
         row.extend([error, error / self.scale.max(f64::MIN_POSITIVE)]);
         row
     }
+
+    fn save_state(&self) -> Vec<u8> {
+        crate::world::series::encode_state(&(self.start, self.scale))
+    }
+
+    fn restore_state(&mut self, state: &[u8]) -> Result<(), String> {
+        (self.start, self.scale) = crate::world::series::decode_state("energy ledger", state)?;
+        Ok(())
+    }
 }

@@ -40,6 +40,7 @@ impl Window {
 }
 
 /// The running sums of one column.
+#[derive(serde::Serialize, serde::Deserialize)]
 struct Mean {
     /// Column averaged.
     source: usize,
@@ -53,7 +54,7 @@ struct Mean {
 }
 
 /// Every mean of the table, accumulated each step and written at each row.
-#[derive(Resource, Default)]
+#[derive(Resource, Default, serde::Serialize, serde::Deserialize)]
 pub struct TimeMeans {
     means: Vec<Mean>,
     /// Step whose values were last added (the sampling pass at a run's end revisits it).

@@ -34,6 +34,7 @@ use config::{OutputSpec, SeriesSpec};
 use crate::schedule::{DiagnosticsSystems, SamplingOnly};
 use crate::world::time::Clock;
 use crate::wall::WallContacts;
+use crate::checkpoint::state::RunState;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 
@@ -276,6 +277,11 @@ fn commit_row(clock: Res<Clock>, mut table: ResMut<SeriesTable>, mut failure: Re
     }
 }
 
+/// The diagnostics of the series, in column order (a resource, so a checkpoint reaches what
+/// they carry from sample to sample).
+#[derive(Resource)]
+pub struct SeriesSources(pub Vec<Box<dyn Diagnostic>>);
+
 /// Time series, CSV, summary and plots.
 pub struct DiagnosticsPlugin {
     file: PathBuf,
@@ -346,10 +352,12 @@ impl Plugin for DiagnosticsPlugin {
         let means = means::TimeMeans::new(&self.means, &mut table, self.interval)?;
         let sources: Vec<usize> = means.sources().collect();
         let count = placed.len();
-        for (slot, (first, len, mut d)) in placed.into_iter().enumerate() {
+        let mut boxed = SeriesSources(Vec::new());
+        for (slot, (first, len, d)) in placed.into_iter().enumerate() {
             let name = format!("diagnostics::{}", d.name());
+            boxed.0.push(d);
             let system = IntoSystem::into_system(move |world: &mut World| {
-                let values = d.sample(world);
+                let values = world.resource_scope(|world, mut sources: Mut<SeriesSources>| sources.0[slot].sample(world));
                 world.resource_mut::<SeriesTable>().current[first..first + values.len()].copy_from_slice(&values);
             })
             .with_name(name);
@@ -372,7 +380,15 @@ impl Plugin for DiagnosticsPlugin {
             world.insert_resource(means);
         }
         world.insert_resource(table);
+        world.insert_resource(boxed);
         Ok(())
+    }
+    fn run_state(&self, state: &mut RunState) {
+        state.part::<SeriesTable, _>("diagnostics.series", SeriesTable::saved, SeriesTable::restore);
+        state.part::<SeriesSources, _>("diagnostics.sources", |s| s.0.iter().map(|d| d.save_state()).collect::<Vec<_>>(), |s, saved| {
+            s.0.iter_mut().zip(saved).try_for_each(|(d, bytes)| d.restore_state(&bytes))
+        });
+        state.resource::<means::TimeMeans>("diagnostics.means");
     }
     fn open_outputs(&self, world: &mut World) -> Result<(), String> {
         world.resource_mut::<SeriesTable>().open()

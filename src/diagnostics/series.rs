@@ -116,6 +116,22 @@ impl CsvFile {
     }
 }
 
+/// One CSV row, with its newline.
+fn csv_line(row: &[f64]) -> String {
+    let cells: Vec<String> = row.iter().map(|v| format!("{v:.9e}")).collect();
+    cells.join(",") + "\n"
+}
+
+/// What a checkpoint holds of the table: the headers (to compare), the rows so far, the row
+/// being filled and the step last sampled.
+#[derive(Serialize, serde::Deserialize)]
+pub struct SavedSeries {
+    headers: Vec<String>,
+    rows: Vec<Vec<f64>>,
+    current: Vec<f64>,
+    sampled_step: Option<u64>,
+}
+
 /// `cannot write PATH: ERROR`.
 fn cannot(what: &str, path: &Path, e: impl std::fmt::Display) -> String {
     format!("cannot {what} {}: {e}", path.display())
@@ -151,12 +167,39 @@ impl SeriesTable {
         let mut csv = CsvFile { file, length: 0 };
         let header = self.columns.iter().map(Column::header).collect::<Vec<_>>().join(",") + "\n";
         csv.append(&header).map_err(|e| cannot("write", &self.csv, e))?;
+        // A restarted run's table holds the run so far: the file starts with it.
+        for row in &self.rows {
+            csv.append(&csv_line(row)).map_err(|e| cannot("write", &self.csv, e))?;
+        }
         let summary_path = self.summary_path();
         let summary = File::create(&summary_path).map_err(|e| cannot("create", &summary_path, e))?;
         if let Some(dir) = &self.plot_dir {
             std::fs::create_dir_all(dir).map_err(|e| cannot("create the plot folder", dir, e))?;
         }
         self.files = Some(OpenFiles { csv, summary: Some(summary) });
+        Ok(())
+    }
+
+    /// Its run state, for a checkpoint.
+    pub fn saved(&self) -> SavedSeries {
+        let headers = self.columns.iter().map(Column::header).collect();
+        SavedSeries { headers, rows: self.rows.clone(), current: self.current.clone(), sampled_step: self.sampled_step }
+    }
+
+    /// Puts a checkpoint's rows back; the columns must be the same (an error names the
+    /// first that differs).
+    pub fn restore(&mut self, saved: SavedSeries) -> Result<(), String> {
+        let headers: Vec<String> = self.columns.iter().map(Column::header).collect();
+        if headers != saved.headers {
+            let k = headers.iter().zip(&saved.headers).position(|(a, b)| a != b).unwrap_or(headers.len().min(saved.headers.len()));
+            let at = |h: &[String]| h.get(k).cloned().unwrap_or_else(|| "(no column)".to_owned());
+            return Err(format!(
+                "outputs: Csv: the series differ from the checkpoint's, whose rows this run continues: column {k} is {} in the checkpoint, {} here (keep the Csv's series and means as they were)",
+                at(&saved.headers),
+                at(&headers)
+            ));
+        }
+        (self.rows, self.current, self.sampled_step) = (saved.rows, saved.current, saved.sampled_step);
         Ok(())
     }
 
@@ -183,8 +226,7 @@ impl SeriesTable {
     pub fn commit(&mut self, step: u64) -> Result<(), String> {
         if let Some(files) = &mut self.files {
             // One unbuffered write per row: the file is readable, row by row, during a run.
-            let cells: Vec<String> = self.current.iter().map(|v| format!("{v:.9e}")).collect();
-            files.csv.append(&(cells.join(",") + "\n")).map_err(|e| cannot("write", &self.csv, e))?;
+            files.csv.append(&csv_line(&self.current)).map_err(|e| cannot("write", &self.csv, e))?;
         }
         self.rows.push(self.current.clone());
         self.sampled_step = Some(step);

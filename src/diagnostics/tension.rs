@@ -18,6 +18,7 @@ fn particles_by_id(world: &mut World) -> (Vec<u16>, Vec<DVec3>, Vec<bool>) {
 }
 
 /// The ends and the mid-point of a cable, fixed at its first sample.
+#[derive(serde::Serialize, serde::Deserialize)]
 struct CableShape {
     start: DVec3,
     end: DVec3,
@@ -83,6 +84,15 @@ impl Diagnostic for CableTension {
         let moved = x[shape.mid_id] - shape.mid_initial;
         let deflection = self.direction.map_or(moved.length(), |d| moved.dot(d));
         vec![tension, anchors[0].length(), anchors[1].length(), deflection]
+    }
+
+    fn save_state(&self) -> Vec<u8> {
+        crate::world::series::encode_state(&self.shape)
+    }
+
+    fn restore_state(&mut self, state: &[u8]) -> Result<(), String> {
+        self.shape = crate::world::series::decode_state(&self.name, state)?;
+        Ok(())
     }
 }
 

@@ -19,7 +19,7 @@
 use glam::DVec3;
 
 /// Material of one brake ring.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BrakeRingParams {
     /// Elastic stiffness k_e, N/m (> 0).
     pub k_e: f64,
@@ -34,7 +34,7 @@ pub struct BrakeRingParams {
 }
 
 /// History of one brake ring, updated by [`brake_ring`].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BrakeRingState {
     /// Unstressed length L0 of the element, m (≥ 0).
     pub rest_length: f64,
@@ -56,7 +56,7 @@ impl BrakeRingState {
 }
 
 /// Result of one brake-ring evaluation.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BrakeRingForce {
     /// Force on particle i, N: pulls i toward j (particle j receives the opposite).
     pub force_on_i: DVec3,

@@ -22,11 +22,12 @@ use crate::world::locate::{At, Source};
 use crate::world::series::{Column, Diagnostic};
 use crate::world::stability::StepBound;
 use crate::world::table::single_table;
+use crate::checkpoint::state::RunState;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 
 /// One brake ring of the scene.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Ring {
     /// Its name (series prefix).
     pub name: String,
@@ -45,7 +46,7 @@ pub struct Ring {
 }
 
 /// The rings, updated every step.
-#[derive(Resource, Clone, Debug, Default)]
+#[derive(Resource, Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct BrakeRings(pub Vec<Ring>);
 
 /// Each ring pulls its sphere toward its anchor (PostForce stage, after damping: a ring
@@ -120,6 +121,9 @@ impl DissipatorPlugin {
 }
 
 impl Plugin for DissipatorPlugin {
+    fn run_state(&self, state: &mut RunState) {
+        state.resource::<BrakeRings>("dissipator.rings");
+    }
     fn name(&self) -> &'static str {
         "dissipator"
     }

@@ -17,7 +17,7 @@
 
 mod bonds;
 mod collection;
-mod frames;
+pub mod frames;
 mod particles;
 mod vtk;
 mod walls;

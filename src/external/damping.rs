@@ -6,6 +6,7 @@ use crate::world::energy::{Account, Bodies, EnergyTerms};
 use crate::world::time::StepParams;
 use crate::world::components::*;
 use crate::world::table::{single_table, CHUNK};
+use crate::checkpoint::state::RunState;
 use bevy_ecs::prelude::*;
 use rayon::prelude::*;
 
@@ -27,7 +28,7 @@ pub fn apply_damping(c: Res<Damping>, mut q: Query<(&Velocity, &Mass, &Motion, &
 }
 
 /// Energy global damping has taken out since the start, J.
-#[derive(Resource, Clone, Copy, Debug, Default)]
+#[derive(Resource, Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct DampingLoss(pub f64);
 
 /// Adds this step's loss: damping acted with the mid-step velocity and works at the end-of-step one.
@@ -49,6 +50,9 @@ impl DampingPlugin {
 }
 
 impl Plugin for DampingPlugin {
+    fn run_state(&self, state: &mut RunState) {
+        state.resource::<DampingLoss>("damping.loss");
+    }
     fn name(&self) -> &'static str {
         "damping"
     }

@@ -6,6 +6,7 @@ use crate::world::energy::{Account, Bodies, EnergyTerms};
 use crate::world::time::StepParams;
 use crate::world::components::*;
 use crate::world::table::single_table;
+use crate::checkpoint::state::RunState;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 
@@ -25,7 +26,7 @@ pub fn apply_loads(loads: Res<ExternalLoads>, mut q: Query<&mut Force, With<Part
 }
 
 /// Work the constant loads have done since the start, J.
-#[derive(Resource, Clone, Copy, Debug, Default)]
+#[derive(Resource, Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct LoadWork(pub f64);
 
 /// Adds this step's work of the loads, F · v at the end of the step.
@@ -48,6 +49,9 @@ impl LoadPlugin {
 }
 
 impl Plugin for LoadPlugin {
+    fn run_state(&self, state: &mut RunState) {
+        state.resource::<LoadWork>("loads.work");
+    }
     fn name(&self) -> &'static str {
         "load"
     }

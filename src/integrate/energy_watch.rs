@@ -16,7 +16,7 @@ use bevy_ecs::prelude::*;
 use glam::DVec3;
 
 /// State of the energy watch.
-#[derive(Resource, Clone, Debug)]
+#[derive(Resource, Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct EnergyWatch {
     /// Steps between samples.
     pub every: u64,
@@ -32,6 +32,11 @@ impl EnergyWatch {
     /// A watch sampling every `every` steps, allowing `tolerance` of the energy in play.
     pub fn new(every: u64, tolerance: f64) -> Self {
         Self { every: every.max(1), tolerance, base: None, scale: 0.0 }
+    }
+
+    /// Restart: the sampling interval and tolerance of the new build into a saved watch.
+    pub fn keep_config(new: &Self, saved: &mut Self) {
+        (saved.every, saved.tolerance) = (new.every, new.tolerance);
     }
 
     /// The excess over the budget as a fraction of the energy in play, after one sample of

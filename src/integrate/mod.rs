@@ -16,6 +16,7 @@ use crate::world::kicks::{DashpotVelocity, HalfKicks};
 use crate::world::stability::{Blowup, BlowupReason, BlowupReport, StabilityContext};
 use crate::world::time::{Clock, StepParams};
 use energy_watch::{watch_energy, EnergyWatch};
+use crate::checkpoint::state::RunState;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -202,7 +203,7 @@ fn potential_energy(world: &mut World) -> f64 {
 }
 
 /// Work of the drives of driven particles since the start, J.
-#[derive(Resource, Clone, Copy, Debug, Default)]
+#[derive(Resource, Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct DriveWork(pub f64);
 
 /// A driven particle's drive cancels the force and torque on it: it does −F · v − T · ω.
@@ -227,6 +228,10 @@ impl IntegratePlugin {
 }
 
 impl Plugin for IntegratePlugin {
+    fn run_state(&self, state: &mut RunState) {
+        state.resource_with_config::<EnergyWatch>("integrate.energy_watch", EnergyWatch::keep_config);
+        state.resource::<DriveWork>("integrate.drive_work");
+    }
     fn name(&self) -> &'static str {
         "integrate"
     }

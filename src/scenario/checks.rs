@@ -95,6 +95,7 @@ fn check_outputs(outputs: &[OutputSpec], src: &Source) -> Result<(), ScenarioErr
             OutputSpec::Rrd { file, .. } => ("Rrd", file, "file"),
             OutputSpec::Particles { dir, .. } => ("Particles", dir, "dir"),
             OutputSpec::Bonds { dir, .. } => ("Bonds", dir, "dir"),
+            OutputSpec::Checkpoint { dir, .. } => ("Checkpoint", dir, "dir"),
         };
         let folder = field == "dir";
         let at = [At::Field("outputs"), At::Item(o), At::Field(field)];

@@ -124,6 +124,8 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
         );
     }
     let spawn_times = spawned.batches.iter().filter_map(|b| Some((b.particles.first()?.id.0, b.start_time))).collect();
+    let steps = (s.solver.duration / dt).round() as u64;
+    let checkpoints = crate::checkpoint::plan(&s.outputs, dt, steps, index.particles.count);
     Ok(Scene {
         name: s.name.clone(),
         out_dir,
@@ -138,6 +140,7 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
         index,
         walls,
         spawn_times,
+        checkpoints,
         plugins: plugins.0,
         warnings,
     })

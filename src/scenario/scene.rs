@@ -42,6 +42,8 @@ pub struct Scene {
     pub spawn_times: Vec<(u32, f64)>,
     /// The enabled plugins, in build order.
     pub plugins: Vec<Arc<dyn Plugin>>,
+    /// When the run writes checkpoints (`None`: never), the folder relative to `out_dir`.
+    pub checkpoints: Option<crate::checkpoint::CheckpointPlan>,
     /// Located warnings: the scene runs, but a setting is unwise (printed by `check` and `run`).
     pub warnings: Vec<ScenarioError>,
 }
@@ -98,6 +100,7 @@ impl Scene {
     pub fn drop_outputs(&mut self) {
         self.plugins.retain(|p| !p.writes_outputs());
         self.ledger = false;
+        self.checkpoints = None;
     }
 
     /// The plugin of that name, if enabled.

@@ -18,6 +18,7 @@ use crate::schedule::{DiagnosticsSystems, SpawnSystems};
 use crate::world::energy::{mechanical_energy, Account, EnergyTerms};
 use crate::world::time::StepParams;
 use crate::world::time::Clock;
+use crate::checkpoint::state::RunState;
 use bevy_ecs::prelude::*;
 
 /// Particles that appear together at one simulated time, with the bonds among them.
@@ -104,7 +105,7 @@ fn refusal(world: &mut World, batch: &SpawnBatch) -> Option<String> {
 }
 
 /// Kinetic and potential energy the particles spawned after the start brought in, J.
-#[derive(Resource, Clone, Copy, Debug, Default)]
+#[derive(Resource, Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct EnteredEnergy {
     /// Their energy as they entered, J.
     pub energy: f64,
@@ -151,6 +152,17 @@ impl SpawnPlugin {
 }
 
 impl Plugin for SpawnPlugin {
+    fn run_state(&self, state: &mut RunState) {
+        // The batches are the new build's: those whose particles the checkpoint holds are gone.
+        state.custom("spawn.pending", |_| (), |world, ()| {
+            let present = world.query_filtered::<(), With<Particle>>().iter(world).count() as u32;
+            let time = world.resource::<Clock>().time;
+            let mut pending = world.resource_mut::<PendingSpawns>();
+            pending.0.retain(|b| b.particles.first().map_or(b.start_time > time, |p| p.id.0 >= present));
+            Ok(())
+        });
+        state.resource::<EnteredEnergy>("spawn.entered_energy");
+    }
     fn name(&self) -> &'static str {
         "spawn"
     }

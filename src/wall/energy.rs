@@ -17,7 +17,7 @@ use bevy_ecs::prelude::*;
 use glam::DVec3;
 
 /// The particle–wall contacts' losses, and the work of the moving walls, J.
-#[derive(Resource, Clone, Copy, Debug, Default)]
+#[derive(Resource, Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct WallEnergy {
     /// Dissipated by the contacts.
     pub losses: ContactLosses,

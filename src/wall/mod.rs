@@ -36,6 +36,7 @@ use crate::world::kicks::HalfKicks;
 use crate::contact::energy::ContactLosses;
 use energy::{accrue_wall_energy, wall_elastic_energy, WallEnergy};
 use crate::world::time::{Clock, StepParams};
+use crate::checkpoint::state::RunState;
 use bevy_ecs::prelude::*;
 use geometry::{closest_point_on_rectangle, rectangle_hit};
 use glam::DVec3;
@@ -49,7 +50,7 @@ use sided::sided_contact;
 pub struct WallIndex(pub u16);
 
 /// Candidate (wall, element) pairs per particle, with their contact history.
-#[derive(Resource, Debug, Default)]
+#[derive(Resource, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct WallContacts {
     /// Skin, m.
     pub skin: f64,
@@ -491,7 +492,37 @@ impl WallContactPlugin {
     }
 }
 
+/// The walls' displacements, by wall index.
+fn save_offsets(world: &mut World) -> Vec<DVec3> {
+    let mut walls: Vec<(WallIndex, DVec3)> = world.query::<(&WallIndex, &WallOffset)>().iter(world).map(|(i, o)| (*i, o.0)).collect();
+    walls.sort_by_key(|w| w.0);
+    walls.into_iter().map(|w| w.1).collect()
+}
+
+fn restore_offsets(world: &mut World, offsets: Vec<DVec3>) -> Result<(), String> {
+    let mut q = world.query::<(&WallIndex, &mut WallOffset)>();
+    for (i, mut o) in q.iter_mut(world) {
+        o.0 = *offsets.get(i.0 as usize).ok_or("the checkpoint has fewer walls than the scene")?;
+    }
+    Ok(())
+}
+
 impl Plugin for WallContactPlugin {
+    fn run_state(&self, state: &mut RunState) {
+        state.custom("wall.offsets", save_offsets, restore_offsets);
+        state.resource_with_config::<WallContacts>("wall.contacts", |new, saved| {
+            if new.skin != saved.skin {
+                saved.reference.clear(); // built for another skin: rebuilt at the next step
+            }
+            saved.skin = new.skin;
+            saved.wall_material.clone_from(&new.wall_material);
+        });
+        state.part::<WallPenetration, _>("wall.penetration", |p| (p.beyond_warning, p.deepest.clone()), |p, (n, deepest)| {
+            (p.beyond_warning, p.deepest) = (n, deepest);
+            Ok(())
+        });
+        state.resource::<WallEnergy>("wall.energy");
+    }
     fn name(&self) -> &'static str {
         "wall_contact"
     }

@@ -87,7 +87,7 @@ fn deeper(a: &Penetration, b: &Penetration) -> bool {
 }
 
 /// The deepest contact of the run so far.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DeepestContact {
     /// δ/r.
     pub ratio: f64,
@@ -102,7 +102,7 @@ pub struct DeepestContact {
 }
 
 /// Why the run stopped: a contact deeper than the stop fraction.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PenetrationReport {
     /// The contact.
     pub contact: DeepestContact,
@@ -128,7 +128,7 @@ impl fmt::Display for PenetrationReport {
 }
 
 /// The monitor's settings and findings (a resource of the wall plugin).
-#[derive(Resource, Clone, Debug)]
+#[derive(Resource, Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct WallPenetration {
     /// Warning fraction δ/r: deeper contacts are counted.
     pub warning: f64,

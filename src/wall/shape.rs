@@ -281,5 +281,5 @@ mod tests {
 }
 
 /// Displacement of a wall since t = 0 (updated by the drift), m.
-#[derive(Component, Clone, Copy, Debug, Default)]
+#[derive(Component, Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct WallOffset(pub DVec3);

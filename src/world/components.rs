@@ -64,7 +64,7 @@ pub struct GroupIndex(pub u16);
 pub struct ParticleId(pub u32);
 
 /// How the integrator treats the particle.
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Motion {
     /// Integrated from forces and gravity.
     #[default]

@@ -3,6 +3,8 @@
 //! force and slip) through [`crate::plugin::Plugin::series`].
 
 use bevy_ecs::prelude::*;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
 
 /// One column: a name and its unit ("" for a ratio or a count).
 #[derive(Clone, Debug, PartialEq)]
@@ -40,8 +42,27 @@ pub trait Diagnostic: Send + Sync + 'static {
     fn columns(&self) -> Vec<Column>;
     /// One value per column, measured now.
     fn sample(&mut self, world: &mut World) -> Vec<f64>;
+    /// What it carries from one sample to the next, encoded (a checkpoint holds it; most
+    /// diagnostics measure afresh each time and carry nothing).
+    fn save_state(&self) -> Vec<u8> {
+        Vec::new()
+    }
+    /// Puts back what [`Diagnostic::save_state`] gave.
+    fn restore_state(&mut self, _state: &[u8]) -> Result<(), String> {
+        Ok(())
+    }
     /// Name of its system (`flexdem check` lists it): by default its first column's.
     fn name(&self) -> String {
         self.columns().first().map_or_else(|| "series".to_owned(), |c| c.name.clone())
     }
+}
+
+/// [`Diagnostic::save_state`] of a serde value.
+pub fn encode_state<S: Serialize>(state: &S) -> Vec<u8> {
+    postcard::to_stdvec(state).expect("a diagnostic's state encodes")
+}
+
+/// [`Diagnostic::restore_state`] of a serde value; the error names the diagnostic.
+pub fn decode_state<S: DeserializeOwned>(name: &str, bytes: &[u8]) -> Result<S, String> {
+    postcard::from_bytes(bytes).map_err(|e| format!("the checkpoint's state of the diagnostic {name} does not decode: {e}"))
 }

@@ -13,7 +13,7 @@ pub struct StepParams {
 }
 
 /// Simulated time.
-#[derive(Resource, Clone, Copy, Debug, Default)]
+#[derive(Resource, Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Clock {
     /// Completed steps.
     pub step: u64,

@@ -1,0 +1,90 @@
+//! Whether a scenario may continue a checkpoint: everything that shaped the saved state must
+//! be the same. What may differ: `solver.duration` and `solver.threads`, the `outputs`, and
+//! the generators that had not started by the checkpoint's time (other debris, released onto
+//! a structure that settled once). Everything else is compared field by field; each
+//! difference is named with both values.
+
+use super::Checkpoint;
+use crate::scenario::{load_file, parse_str};
+use crate::scenario::Scenario;
+use std::path::Path;
+use std::fmt::Debug;
+
+/// The first line where two pretty-printed values differ: `(saved, new)`.
+fn first_difference(saved: &impl Debug, new: &impl Debug) -> Option<(String, String)> {
+    let (a, b) = (format!("{saved:#?}"), format!("{new:#?}"));
+    if a == b {
+        return None;
+    }
+    let (mut la, mut lb) = (a.lines(), b.lines());
+    loop {
+        match (la.next(), lb.next()) {
+            (Some(x), Some(y)) if x == y => continue,
+            (x, y) => return Some((x.unwrap_or("(nothing)").trim().to_owned(), y.unwrap_or("(nothing)").trim().to_owned())),
+        }
+    }
+}
+
+fn compare(out: &mut Vec<String>, what: &str, saved: &impl Debug, new: &impl Debug) {
+    if let Some((a, b)) = first_difference(saved, new) {
+        out.push(format!("{what}: the checkpoint's scenario has `{a}`, this one `{b}`"));
+    }
+}
+
+/// A list compared item by item (named by `name` where it has one).
+fn compare_list<T: Debug>(out: &mut Vec<String>, what: &str, saved: &[T], new: &[T], name: impl Fn(&T) -> Option<String>) {
+    if saved.len() != new.len() {
+        out.push(format!("{what}: the checkpoint's scenario has {} entries, this one {}", saved.len(), new.len()));
+        return;
+    }
+    for (k, (a, b)) in saved.iter().zip(new).enumerate() {
+        let label = name(a).map_or_else(|| format!("{what}[{k}]"), |n| format!("{what}[{k}] (\"{n}\")"));
+        compare(out, &label, a, b);
+    }
+}
+
+/// What differs between the checkpoint's scenario and the one that continues it (empty: it
+/// may). `time` and `dt` are the checkpoint's: a generator started if its particles were
+/// spawned by then.
+pub fn differences(saved: &Scenario, new: &Scenario, time: f64, dt: f64) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut solver = saved.solver.clone();
+    (solver.duration, solver.threads) = (new.solver.duration, new.solver.threads);
+    compare(&mut out, "solver", &solver, &new.solver);
+    compare_list(&mut out, "materials", &saved.materials, &new.materials, |m| Some(m.name.clone()));
+    compare_list(&mut out, "interactions", &saved.interactions, &new.interactions, |_| None);
+    compare_list(&mut out, "bond_types", &saved.bond_types, &new.bond_types, |b| Some(b.name.clone()));
+    compare_list(&mut out, "auto_bonds", &saved.auto_bonds, &new.auto_bonds, |_| None);
+    compare_list(&mut out, "walls", &saved.walls, &new.walls, |w| w.name.clone());
+    compare_list(&mut out, "dissipators", &saved.dissipators, &new.dissipators, |_| None);
+    // Spawned by the checkpoint: its step began at time − dt, and took what started by then.
+    let started = |g: &&crate::spawn::config::GeneratorSpec| g.start_time <= time - 0.5 * dt;
+    let (a, b): (Vec<_>, Vec<_>) = (saved.generators.iter().filter(started).collect(), new.generators.iter().filter(started).collect());
+    compare_list(&mut out, "generators that had started", &a, &b, |g| g.name.clone());
+    if let Some(k) = new.generators.iter().position(|g| !started(&g)) {
+        if new.generators[k..].iter().any(|g| started(&g)) {
+            out.push(format!(
+                "generators: generator {k} starts after the checkpoint, but a later one had started: list the generators that start later after those that had started (particle ids follow the list)"
+            ));
+        }
+    }
+    out
+}
+
+/// Whether the scenario file `scenario` may continue `checkpoint` (read from `file`); the
+/// error lists every difference that forbids it.
+pub fn check(checkpoint: &Checkpoint, file: &Path, scenario: &Path) -> Result<(), String> {
+    let (new, _) = load_file(scenario).map_err(|e| e.to_string())?;
+    let saved = parse_str(&format!("{} (its scenario)", file.display()), &checkpoint.scenario).map_err(|e| e.to_string())?;
+    let differences = differences(&saved, &new, checkpoint.time, checkpoint.dt);
+    if differences.is_empty() {
+        return Ok(());
+    }
+    Err(format!(
+        "{} cannot continue {}: its scenario differs from the one that wrote the checkpoint in what shaped the state:\n  {}\n  = hint: a restart may change the duration, the outputs and the generators that start after t = {} s",
+        scenario.display(),
+        file.display(),
+        differences.join("\n  "),
+        checkpoint.time
+    ))
+}

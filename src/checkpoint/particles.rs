@@ -1,0 +1,83 @@
+//! The state every scene has: the clock and the particles (all their components, in id
+//! order, which is table-row order: a restart spawns them back into the same rows).
+
+use super::state::RunState;
+use crate::world::components::*;
+use crate::world::time::Clock;
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// One particle, every component.
+#[derive(Serialize, Deserialize)]
+struct SavedParticle {
+    id: u32,
+    position: DVec3,
+    velocity: DVec3,
+    angular_velocity: DVec3,
+    /// The force and torque of the last step: the next step's first half-kick uses them.
+    force: DVec3,
+    torque: DVec3,
+    radius: f64,
+    mass: f64,
+    inertia: f64,
+    material: u16,
+    group: u16,
+    motion: Motion,
+}
+
+fn save(world: &mut World) -> Vec<SavedParticle> {
+    let mut q = world.query_filtered::<(&ParticleId, &Position, &Velocity, &AngularVelocity, &Force, &Torque, &Radius, &Mass, &MomentOfInertia, &MaterialIndex, &GroupIndex, &Motion), With<Particle>>();
+    let mut out: Vec<SavedParticle> = q
+        .iter(world)
+        .map(|(id, x, v, w, f, t, r, m, i, mat, g, motion)| SavedParticle {
+            id: id.0,
+            position: x.0,
+            velocity: v.0,
+            angular_velocity: w.0,
+            force: f.0,
+            torque: t.0,
+            radius: r.0,
+            mass: m.0,
+            inertia: i.0,
+            material: mat.0,
+            group: g.0,
+            motion: *motion,
+        })
+        .collect();
+    out.sort_by_key(|p| p.id);
+    out
+}
+
+fn restore(world: &mut World, saved: Vec<SavedParticle>) -> Result<(), String> {
+    // Those the build spawned at t = 0 go: the table is refilled in id order, row = id.
+    let built: Vec<Entity> = world.query_filtered::<Entity, With<Particle>>().iter(world).collect();
+    for e in built {
+        world.despawn(e);
+    }
+    if let Some((k, p)) = saved.iter().enumerate().find(|(k, p)| p.id != *k as u32) {
+        return Err(format!("the checkpoint's particle {k} has id {}: its particles are not numbered in order", p.id));
+    }
+    world.spawn_batch(saved.into_iter().map(|p| ParticleBundle {
+        particle: Particle,
+        id: ParticleId(p.id),
+        position: Position(p.position),
+        velocity: Velocity(p.velocity),
+        angular_velocity: AngularVelocity(p.angular_velocity),
+        force: Force(p.force),
+        torque: Torque(p.torque),
+        radius: Radius(p.radius),
+        mass: Mass(p.mass),
+        inertia: MomentOfInertia(p.inertia),
+        material: MaterialIndex(p.material),
+        group: GroupIndex(p.group),
+        motion: p.motion,
+    }));
+    Ok(())
+}
+
+/// Declares the clock and the particles (first: the plugins' state refers to them).
+pub fn declare(state: &mut RunState) {
+    state.resource::<Clock>("clock");
+    state.custom("particles", save, restore);
+}

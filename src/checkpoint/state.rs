@@ -1,0 +1,124 @@
+//! The run state a checkpoint holds, declared by its owners: each plugin names the
+//! resources (or the parts of them) and the entities that change during a run, and how they
+//! go back into a freshly built world. Configuration is not saved: the restarted scene
+//! builds it again from its own scenario, which [`super::compat`] has compared with the
+//! checkpoint's.
+
+use bevy_ecs::component::Mutable;
+use bevy_ecs::prelude::*;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+
+type SaveFn = Box<dyn Fn(&mut World) -> Result<Vec<u8>, String> + Send + Sync>;
+type RestoreFn = Box<dyn Fn(&mut World, &[u8]) -> Result<(), String> + Send + Sync>;
+
+/// One named piece of run state.
+struct Entry {
+    name: &'static str,
+    /// Whether this scene has it (a resource some settings leave out).
+    present: fn(&World) -> bool,
+    save: SaveFn,
+    restore: RestoreFn,
+}
+
+fn always(_: &World) -> bool {
+    true
+}
+
+/// Every piece of run state of a scene, in build order.
+#[derive(Default)]
+pub struct RunState(Vec<Entry>);
+
+fn encode<S: Serialize>(name: &str, value: &S) -> Result<Vec<u8>, String> {
+    postcard::to_stdvec(value).map_err(|e| format!("cannot encode the state {name}: {e}"))
+}
+
+fn decode<S: DeserializeOwned>(name: &str, bytes: &[u8]) -> Result<S, String> {
+    postcard::from_bytes(bytes).map_err(|e| format!("the checkpoint's state {name} does not decode ({e}): written by another version of flexdem?"))
+}
+
+fn missing(name: &str) -> String {
+    format!("the scene has no resource for the state {name}")
+}
+
+impl RunState {
+    /// A resource that is run state through and through (when the scene has it).
+    pub fn resource<R: Resource + Serialize + DeserializeOwned>(&mut self, name: &'static str) {
+        self.resource_with_config::<R>(name, |_, _| {});
+    }
+
+    /// A resource that also holds configuration: saved whole, and on restore `keep` copies
+    /// the configuration the new build set (`new`) into the saved value before it goes in.
+    pub fn resource_with_config<R: Resource + Serialize + DeserializeOwned>(&mut self, name: &'static str, keep: fn(new: &R, saved: &mut R)) {
+        self.0.push(Entry {
+            name,
+            present: |world| world.contains_resource::<R>(),
+            save: Box::new(move |world| encode(name, world.get_resource::<R>().ok_or_else(|| missing(name))?)),
+            restore: Box::new(move |world, bytes| {
+                let mut saved = decode::<R>(name, bytes)?;
+                keep(world.get_resource::<R>().ok_or_else(|| missing(name))?, &mut saved);
+                world.insert_resource(saved);
+                Ok(())
+            }),
+        });
+    }
+
+    /// The run-state part `S` of a resource (when the scene has it): `get` takes it out,
+    /// `set` puts it into the resource the new build made.
+    pub fn part<R: Resource<Mutability = Mutable>, S: Serialize + DeserializeOwned + 'static>(&mut self, name: &'static str, get: fn(&R) -> S, set: fn(&mut R, S) -> Result<(), String>) {
+        self.0.push(Entry {
+            name,
+            present: |world| world.contains_resource::<R>(),
+            save: Box::new(move |world| encode(name, &get(world.get_resource::<R>().ok_or_else(|| missing(name))?))),
+            restore: Box::new(move |world, bytes| {
+                let value = decode::<S>(name, bytes)?;
+                set(&mut *world.get_resource_mut::<R>().ok_or_else(|| missing(name))?, value)
+            }),
+        });
+    }
+
+    /// State read and written by hand (entities): `save` gathers it, `restore` puts it into
+    /// the new world.
+    pub fn custom<S: Serialize + DeserializeOwned + 'static>(&mut self, name: &'static str, save: fn(&mut World) -> S, restore: fn(&mut World, S) -> Result<(), String>) {
+        self.0.push(Entry {
+            name,
+            present: always,
+            save: Box::new(move |world| encode(name, &save(world))),
+            restore: Box::new(move |world, bytes| restore(world, decode::<S>(name, bytes)?)),
+        });
+    }
+
+    /// The pieces this scene has.
+    fn present<'a>(&'a self, world: &'a World) -> impl Iterator<Item = &'a Entry> + 'a {
+        self.0.iter().filter(|e| (e.present)(world))
+    }
+
+    /// Every piece this scene has, encoded.
+    pub fn save(&self, world: &mut World) -> Result<Vec<(String, Vec<u8>)>, String> {
+        let entries: Vec<&Entry> = self.0.iter().filter(|e| (e.present)(world)).collect();
+        entries.into_iter().map(|e| Ok((e.name.to_owned(), (e.save)(world)?))).collect()
+    }
+
+    /// Puts every piece back. The checkpoint must hold exactly the pieces this scene has:
+    /// an error names those missing and those extra (the scenes differ in a plugin).
+    pub fn restore(&self, world: &mut World, sections: &[(String, Vec<u8>)]) -> Result<(), String> {
+        let names: Vec<&str> = self.present(world).map(|e| e.name).collect();
+        let missing: Vec<&str> = names.iter().copied().filter(|n| !sections.iter().any(|s| s.0 == *n)).collect();
+        let extra: Vec<&str> = sections.iter().map(|s| s.0.as_str()).filter(|n| !names.contains(n)).collect();
+        if !missing.is_empty() || !extra.is_empty() {
+            let mut why = Vec::new();
+            if !missing.is_empty() {
+                why.push(format!("this scene keeps {} which the checkpoint lacks", missing.join(", ")));
+            }
+            if !extra.is_empty() {
+                why.push(format!("the checkpoint holds {} which this scene has no use for", extra.join(", ")));
+            }
+            return Err(format!("the checkpoint was written by a scene with other plugins: {}", why.join("; ")));
+        }
+        for (name, bytes) in sections {
+            let entry = self.0.iter().find(|e| e.name == name).expect("checked above");
+            (entry.restore)(world, bytes)?;
+        }
+        Ok(())
+    }
+}
