@@ -187,7 +187,10 @@ impl Simulation {
             ));
         }
         let mut sim = Self::build(scene)?;
-        sim.state.restore(&mut sim.world, &checkpoint.sections)?;
+        let this = Checkpoint::new("", 0, 0.0, 0.0, Vec::new()).written_by;
+        sim.state.restore(&mut sim.world, &checkpoint.sections).map_err(|e| {
+            if checkpoint.written_by == this { e } else { format!("{e} (the checkpoint was written by {}, this is {this})", checkpoint.written_by) }
+        })?;
         for plugin in &sim.plugins {
             plugin.open_outputs(&mut sim.world)?;
         }

@@ -81,7 +81,7 @@ pub fn check(checkpoint: &Checkpoint, file: &Path, scenario: &Path) -> Result<()
         return Ok(());
     }
     Err(format!(
-        "{} cannot continue {}: its scenario differs from the one that wrote the checkpoint in what shaped the state:\n  {}\n  = hint: a restart may change the duration, the outputs and the generators that start after t = {} s",
+        "{} cannot continue {}: its scenario differs from the one that wrote the checkpoint in what shaped the state:\n  {}\n  = hint: a restart may change the duration, the outputs and the generators that start after t = {:.6} s",
         scenario.display(),
         file.display(),
         differences.join("\n  "),

@@ -95,6 +95,13 @@ impl CheckpointPlan {
         self.dir.join(format!("step_{step:09}.checkpoint"))
     }
 
+    /// `every 0.5 s and at the last step into checkpoints/, the newest kept` (for `check`).
+    pub fn describe(&self, dt: f64) -> String {
+        let when = self.steps.describe(dt);
+        let kept = if self.only_last { ", the newest kept" } else { "" };
+        format!("{when}{}at the last step into {}/{kept}", if when.is_empty() { "" } else { " and " }, self.dir.display())
+    }
+
     /// Writes `checkpoint` into the folder (and, keeping only the newest, removes the
     /// older ones once it is complete).
     pub fn write(&self, checkpoint: &Checkpoint) -> Result<(), String> {

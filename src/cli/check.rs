@@ -40,6 +40,10 @@ pub fn check(scene: &Scene) -> ExitCode {
     for (name, reason) in &sim.enabled {
         println!("  {name:<18} {reason}");
     }
+    match &scene.checkpoints {
+        Some(plan) => println!("\ncheckpoints  {}", plan.describe(scene.dt)),
+        None => println!("\ncheckpoints  none (no Checkpoint output; the run is short)"),
+    }
     println!("\nsystems, in step order");
     for (k, name) in sim.system_names().iter().enumerate() {
         println!("  {:>2}. {name}", k + 1);

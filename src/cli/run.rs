@@ -20,7 +20,17 @@ pub enum From {
 /// differs).
 fn starting_point(scene: &Scene, scenario: &Path, from: &From) -> Result<Checkpoint, String> {
     let file = match from {
-        From::Restart(file) => file.clone(),
+        From::Restart(file) => {
+            let inside = |dir: &Path| file.canonicalize().ok().zip(dir.canonicalize().ok()).is_some_and(|(f, d)| f.starts_with(d));
+            if inside(&scene.out_dir) {
+                return Err(format!(
+                    "the checkpoint {} is inside the run folder {}, which this run would replace\n  = hint: give another folder with --out, or continue in place with --resume",
+                    file.display(),
+                    scene.out_dir.display()
+                ));
+            }
+            file.clone()
+        }
         From::Resume => {
             let dir = scene.out_dir.join(scene.checkpoints.as_ref().map_or_else(|| PathBuf::from("checkpoints"), |p| p.dir.clone()));
             flexdem::checkpoint::written(&dir).pop().ok_or_else(|| {
@@ -30,7 +40,7 @@ fn starting_point(scene: &Scene, scenario: &Path, from: &From) -> Result<Checkpo
     };
     let checkpoint = Checkpoint::read(&file)?;
     flexdem::checkpoint::compat::check(&checkpoint, &file, scenario)?;
-    eprintln!("continuing from {} (step {}, t = {} s, {})", file.display(), checkpoint.step, checkpoint.time, checkpoint.written_by);
+    eprintln!("continuing from {} (step {}, t = {:.6} s, {})", file.display(), checkpoint.step, checkpoint.time, checkpoint.written_by);
     Ok(checkpoint)
 }
 

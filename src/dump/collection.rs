@@ -16,7 +16,7 @@ pub struct Part<'a> {
 }
 
 /// The frames of a collection: (time, parts) in order.
-#[derive(Debug, Default)]
+#[derive(Debug, Default, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Collection {
     entries: Vec<(f64, usize, String)>,
 }
@@ -27,6 +27,17 @@ impl Collection {
         for p in parts {
             self.entries.push((time, p.part, p.file.to_owned()));
         }
+    }
+
+    /// Keeps the entries whose file is in `dir` (a continued run lists the frames before
+    /// its checkpoint only where they are, i.e. when it continues in the same folder).
+    pub fn keep_present(&mut self, dir: &Path) {
+        self.entries.retain(|(_, _, file)| dir.join(file).exists());
+    }
+
+    /// Whether some entry names `file`.
+    pub fn names(&self, file: &str) -> bool {
+        self.entries.iter().any(|e| e.2 == file)
     }
 
     /// Writes the collection to `path` (replacing it).

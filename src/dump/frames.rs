@@ -20,6 +20,19 @@ impl FrameSteps {
         FrameSteps { every, listed }
     }
 
+    /// `every 0.5 s, at 1 s, 2 s` (empty without frames).
+    pub fn describe(&self, dt: f64) -> String {
+        let mut parts = Vec::new();
+        if let Some(k) = self.every {
+            parts.push(format!("every {:.4} s", k as f64 * dt));
+        }
+        if !self.listed.is_empty() {
+            let times: Vec<String> = self.listed.iter().map(|s| format!("{:.4} s", *s as f64 * dt)).collect();
+            parts.push(format!("at {}", times.join(", ")));
+        }
+        parts.join(", ")
+    }
+
     /// Whether `step` has a frame.
     pub fn due(&self, step: u64) -> bool {
         self.every.is_some_and(|k| step % k == 0) || self.listed.binary_search(&step).is_ok()

@@ -35,6 +35,7 @@ use crate::world::error::ScenarioError;
 use crate::world::index::Index;
 use crate::world::locate::{At, Source};
 use crate::world::time::Clock;
+use crate::checkpoint::state::RunState;
 use bevy_ecs::prelude::*;
 use collection::{Collection, Part};
 use glam::DVec3;
@@ -190,7 +191,31 @@ fn cannot(path: &Path, e: impl std::fmt::Display) -> String {
     format!("cannot write the dump file {}: {e}", path.display())
 }
 
+/// What a checkpoint holds of the dumps: each one's collection so far and its last frame.
+type SavedDumps = Vec<(Collection, Option<u64>)>;
+
+fn saved_dumps(dumps: &Dumps) -> SavedDumps {
+    dumps.open.iter().map(|d| (d.collection.clone(), d.last)).collect()
+}
+
+/// The collections of a checkpoint, reduced to the frames present in the new run's folders.
+fn restore_dumps(dumps: &mut Dumps, saved: SavedDumps) -> Result<(), String> {
+    if saved.len() != dumps.open.len() {
+        return Err("the checkpoint's dumps differ from this scene's: a continued run keeps its Particles and Bonds outputs".to_owned());
+    }
+    for (d, (mut collection, last)) in dumps.open.iter_mut().zip(saved) {
+        collection.keep_present(&d.dir);
+        (d.collection, d.last) = (collection, last);
+    }
+    // The static walls' file, written with the first frame: again unless it is there.
+    dumps.walls_written = dumps.open.iter().any(|d| d.kind == DumpKind::Particles && d.collection.names("walls.vtp"));
+    Ok(())
+}
+
 impl Plugin for DumpPlugin {
+    fn run_state(&self, state: &mut RunState) {
+        state.part::<Dumps, SavedDumps>("dump.collections", saved_dumps, restore_dumps);
+    }
     fn name(&self) -> &'static str {
         "dump"
     }

@@ -164,16 +164,19 @@ pub fn record_series(clock: Res<Clock>, table: Option<Res<SeriesTable>>, recorde
     if table.sampled_step != Some(clock.step) {
         return;
     }
-    let row = table.rows.last().expect("a row was just sampled");
     recorder.rec.set_time_sequence("step", clock.step as i64);
-    recorder.rec.set_duration_secs("sim_time", row[0]);
-    for (column, value) in table.columns.iter().zip(row).skip(1) {
-        if value.is_finite()
-            && let Err(e) = recorder.rec.log(format!("series/{}", column.header()), &rerun::Scalars::single(*value))
-        {
-            failure.report(format!("cannot record the series in {}: {e}", recorder.path.display()));
-        }
+    if let Err(e) = log_row(&recorder.rec, &table.columns, table.rows.last().expect("a row was just sampled")) {
+        failure.report(format!("cannot record the series in {}: {e}", recorder.path.display()));
     }
+}
+
+/// One row of the series, at its time.
+fn log_row(rec: &rerun::RecordingStream, columns: &[crate::diagnostics::Column], row: &[f64]) -> rerun::RecordingStreamResult<()> {
+    rec.set_duration_secs("sim_time", row[0]);
+    for (column, value) in columns.iter().zip(row).skip(1).filter(|(_, v)| v.is_finite()) {
+        rec.log(format!("series/{}", column.header()), &rerun::Scalars::single(*value))?;
+    }
+    Ok(())
 }
 
 /// The Rerun recorder; on when the scenario asks for an `Rrd` output.
@@ -239,13 +242,27 @@ impl Plugin for RecordPlugin {
     }
 
     fn open_outputs(&self, world: &mut World) -> Result<(), String> {
+        let step = world.resource::<Clock>().step;
         let mut recorder = world.resource_mut::<Recorder>();
+        // A continued run's recording is its own file, named after the step it starts at:
+        // the first run's, if it is in the same folder, stays as it was.
+        if step > 0 {
+            let stem = recorder.path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+            recorder.path = recorder.path.with_file_name(format!("{stem}.from_step_{step:09}.rrd"));
+        }
         if let Some(dir) = recorder.path.parent() {
             std::fs::create_dir_all(dir).map_err(|e| format!("cannot create the output folder {}: {e}", dir.display()))?;
         }
         // What was logged in memory so far goes to the file first.
         recorder.rec.save(&recorder.path).map_err(|e| format!("cannot create the recording {}: {e}", recorder.path.display()))?;
         recorder.opened = true;
+        // A restarted run: the series before the checkpoint (its frames are in the first run's).
+        let (rec, path) = (recorder.rec.clone(), recorder.path.clone());
+        if let Some(table) = world.get_resource::<SeriesTable>() {
+            for row in &table.rows {
+                log_row(&rec, &table.columns, row).map_err(|e| format!("cannot record the series in {}: {e}", path.display()))?;
+            }
+        }
         Ok(())
     }
 
