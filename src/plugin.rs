@@ -4,7 +4,7 @@
 //! pipeline, `src/scenario/resolve.rs`; `flexdem check` prints every enabled plugin with
 //! its reason and its bound on the time step.
 
-use crate::checkpoint::state::RunState;
+use crate::world::run_state::RunState;
 use crate::world::index::Index;
 use crate::world::series::Diagnostic;
 use crate::world::stability::StepBound;

@@ -1,6 +1,6 @@
 //! A runnable simulation: the ECS world and the step schedule the plugins built for a scene.
 
-use crate::checkpoint::state::RunState;
+use crate::world::run_state::RunState;
 use crate::checkpoint::{Checkpoint, CheckpointPlan};
 use crate::world::components::*;
 use crate::interrupt::{signal_name, StopRequest};

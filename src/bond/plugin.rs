@@ -12,7 +12,7 @@ use crate::schedule::{OutputSystems, PostForceSystems, SpawnSystems, Stage};
 use crate::world::components::{Particle, ParticleBundle};
 use crate::world::stability::StepBound;
 use crate::world::time::Clock;
-use crate::checkpoint::state::RunState;
+use crate::world::run_state::RunState;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 

@@ -12,7 +12,7 @@ use crate::world::table::single_table;
 use crate::plugin::{BuildCtx, Plugin};
 use crate::world::index::ParticleSummary;
 use crate::schedule::Stage;
-use crate::checkpoint::state::RunState;
+use crate::world::run_state::RunState;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 

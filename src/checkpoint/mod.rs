@@ -2,19 +2,16 @@
 //! bit for bit.
 //!
 //! A checkpoint holds the scenario text that wrote it, the clock, and every piece of run
-//! state the plugins declared ([`state::RunState`]: particles, contact histories, bonds,
+//! state the plugins declared ([`crate::world::run_state::RunState`]: particles, contact histories, bonds,
 //! dissipators, spawn progress, energy accumulators, the series so far). A restart builds
 //! the scene from its own scenario, which must match the checkpoint's except where
-//! [`compat`] allows (duration, outputs, generators that have not started), then puts the
+//! [`crate::scenario::restart`] allows (duration, outputs, generators that have not started), then puts the
 //! state back. The series CSV and the broken-bond log of a restarted run hold the whole run
 //! from t = 0; the recording and the dumps hold what happens after the restart.
 
-pub mod compat;
 pub mod particles;
-pub mod state;
 
-use crate::diagnostics::config::OutputSpec;
-use crate::dump::frames::FrameSteps;
+use crate::world::frames::FrameSteps;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -124,14 +121,12 @@ const LONG_RUN: f64 = 1e9;
 /// The checkpoints of a run: those of its `Checkpoint` output, else, for a long run that
 /// writes outputs, one every 10 % of the duration of which the newest is kept. Either way,
 /// one more at the run's last step ([`crate::Simulation::finish`]).
-pub fn plan(outputs: &[OutputSpec], dt: f64, steps: u64, particles: usize) -> Option<CheckpointPlan> {
-    let asked = outputs.iter().find_map(|o| match o {
-        OutputSpec::Checkpoint { dir, interval, times } => Some((dir, *interval, times)),
-        _ => None,
-    });
+/// `asked` is the `Checkpoint` output's (dir, interval, times); `outputs` whether the run
+/// writes any.
+pub fn plan(asked: Option<(&str, Option<f64>, &[f64])>, outputs: bool, dt: f64, steps: u64, particles: usize) -> Option<CheckpointPlan> {
     match asked {
         Some((dir, interval, times)) => Some(CheckpointPlan { dir: PathBuf::from(dir), steps: FrameSteps::new(interval, times, dt), only_last: false }),
-        None if !outputs.is_empty() && steps as f64 * particles as f64 > LONG_RUN => {
+        None if outputs && steps as f64 * particles as f64 > LONG_RUN => {
             let every = (steps / 10).max(1);
             Some(CheckpointPlan { dir: PathBuf::from("checkpoints"), steps: FrameSteps::new(Some(every as f64 * dt), &[], dt), only_last: true })
         }

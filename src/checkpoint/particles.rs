@@ -1,7 +1,7 @@
 //! The state every scene has: the clock and the particles (all their components, in id
 //! order, which is table-row order: a restart spawns them back into the same rows).
 
-use super::state::RunState;
+use crate::world::run_state::RunState;
 use crate::world::components::*;
 use crate::world::time::Clock;
 use bevy_ecs::prelude::*;

@@ -39,7 +39,7 @@ fn starting_point(scene: &Scene, scenario: &Path, from: &From) -> Result<Checkpo
         }
     };
     let checkpoint = Checkpoint::read(&file)?;
-    flexdem::checkpoint::compat::check(&checkpoint, &file, scenario)?;
+    flexdem::scenario::restart::check(&checkpoint, &file, scenario)?;
     eprintln!("continuing from {} (step {}, t = {:.6} s, {})", file.display(), checkpoint.step, checkpoint.time, checkpoint.written_by);
     Ok(checkpoint)
 }

@@ -26,7 +26,7 @@ use crate::world::energy::{Account, EnergyTerms};
 use crate::world::kicks::HalfKicks;
 use energy::{accrue_pair_losses, pair_elastic_energy, ContactLosses, PairLosses};
 use crate::world::time::StepParams;
-use crate::checkpoint::state::RunState;
+use crate::world::run_state::RunState;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;

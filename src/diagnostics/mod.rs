@@ -34,7 +34,7 @@ use config::{OutputSpec, SeriesSpec};
 use crate::schedule::{DiagnosticsSystems, SamplingOnly};
 use crate::world::time::Clock;
 use crate::wall::WallContacts;
-use crate::checkpoint::state::RunState;
+use crate::world::run_state::RunState;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 

@@ -22,7 +22,7 @@ use crate::world::locate::{At, Source};
 use crate::world::series::{Column, Diagnostic};
 use crate::world::stability::StepBound;
 use crate::world::table::single_table;
-use crate::checkpoint::state::RunState;
+use crate::world::run_state::RunState;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 

@@ -17,13 +17,12 @@
 
 mod bonds;
 mod collection;
-pub mod frames;
 mod particles;
 mod vtk;
 mod walls;
 
 pub use bonds::BondRecord;
-pub use frames::FrameSteps;
+pub use crate::world::frames::FrameSteps;
 pub use particles::ParticleRecord;
 
 use crate::bond::BondTypes;
@@ -35,7 +34,7 @@ use crate::world::error::ScenarioError;
 use crate::world::index::Index;
 use crate::world::locate::{At, Source};
 use crate::world::time::Clock;
-use crate::checkpoint::state::RunState;
+use crate::world::run_state::RunState;
 use bevy_ecs::prelude::*;
 use collection::{Collection, Part};
 use glam::DVec3;

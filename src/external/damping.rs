@@ -6,7 +6,7 @@ use crate::world::energy::{Account, Bodies, EnergyTerms};
 use crate::world::time::StepParams;
 use crate::world::components::*;
 use crate::world::table::{single_table, CHUNK};
-use crate::checkpoint::state::RunState;
+use crate::world::run_state::RunState;
 use bevy_ecs::prelude::*;
 use rayon::prelude::*;
 

@@ -16,7 +16,7 @@ use crate::world::kicks::{DashpotVelocity, HalfKicks};
 use crate::world::stability::{Blowup, BlowupReason, BlowupReport, StabilityContext};
 use crate::world::time::{Clock, StepParams};
 use energy_watch::{watch_energy, EnergyWatch};
-use crate::checkpoint::state::RunState;
+use crate::world::run_state::RunState;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;

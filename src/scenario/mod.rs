@@ -9,6 +9,7 @@
 mod checks;
 mod load;
 pub mod resolve;
+pub mod restart;
 mod scene;
 
 pub use crate::world::error::ScenarioError;

@@ -125,7 +125,11 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
     }
     let spawn_times = spawned.batches.iter().filter_map(|b| Some((b.particles.first()?.id.0, b.start_time))).collect();
     let steps = (s.solver.duration / dt).round() as u64;
-    let checkpoints = crate::checkpoint::plan(&s.outputs, dt, steps, index.particles.count);
+    let asked = s.outputs.iter().find_map(|o| match o {
+        crate::diagnostics::config::OutputSpec::Checkpoint { dir, interval, times } => Some((dir.as_str(), *interval, times.as_slice())),
+        _ => None,
+    });
+    let checkpoints = crate::checkpoint::plan(asked, !s.outputs.is_empty(), dt, steps, index.particles.count);
     Ok(Scene {
         name: s.name.clone(),
         out_dir,

@@ -18,7 +18,7 @@ use crate::schedule::{DiagnosticsSystems, SpawnSystems};
 use crate::world::energy::{mechanical_energy, Account, EnergyTerms};
 use crate::world::time::StepParams;
 use crate::world::time::Clock;
-use crate::checkpoint::state::RunState;
+use crate::world::run_state::RunState;
 use bevy_ecs::prelude::*;
 
 /// Particles that appear together at one simulated time, with the bonds among them.

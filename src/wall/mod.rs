@@ -36,7 +36,7 @@ use crate::world::kicks::HalfKicks;
 use crate::contact::energy::ContactLosses;
 use energy::{accrue_wall_energy, wall_elastic_energy, WallEnergy};
 use crate::world::time::{Clock, StepParams};
-use crate::checkpoint::state::RunState;
+use crate::world::run_state::RunState;
 use bevy_ecs::prelude::*;
 use geometry::{closest_point_on_rectangle, rectangle_hit};
 use glam::DVec3;

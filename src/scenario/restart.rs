@@ -4,9 +4,8 @@
 //! a structure that settled once). Everything else is compared field by field; each
 //! difference is named with both values.
 
-use super::Checkpoint;
-use crate::scenario::{load_file, parse_str};
-use crate::scenario::Scenario;
+use super::{load_file, parse_str, Scenario};
+use crate::checkpoint::Checkpoint;
 use std::path::Path;
 use std::fmt::Debug;
 

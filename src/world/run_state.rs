@@ -1,7 +1,7 @@
 //! The run state a checkpoint holds, declared by its owners: each plugin names the
 //! resources (or the parts of them) and the entities that change during a run, and how they
 //! go back into a freshly built world. Configuration is not saved: the restarted scene
-//! builds it again from its own scenario, which [`super::compat`] has compared with the
+//! builds it again from its own scenario, which `scenario::restart` has compared with the
 //! checkpoint's.
 
 use bevy_ecs::component::Mutable;
