@@ -110,3 +110,26 @@ fn sigterm_stops_the_run_with_complete_outputs_and_exit_143() {
     assert_eq!(code, Some(143), "{stderr}");
     assert_complete_outputs(&stderr, &out);
 }
+
+#[test]
+fn a_run_stopped_by_sigint_resumes_bit_for_bit_from_the_checkpoint_of_its_stop() {
+    // The scene is long (2.7e9 particle-steps), so it writes checkpoints by default, and one
+    // at the step a signal stops it.
+    let (code, stderr, out) = interrupted_run("resume", libc::SIGINT);
+    assert_eq!(code, Some(130), "{stderr}");
+    let stopped = stop_time(&stderr);
+    let checkpoints = flexdem::checkpoint::written(&out.join("checkpoints"));
+    assert_eq!(checkpoints.len(), 1, "{stderr}");
+    let (scene, until) = (out.parent().unwrap().join("scene.ron"), format!("{:.3}", stopped + 0.01));
+    let run = |args: &[&str]| {
+        let (code, stderr) = common::flexdem(args);
+        assert_eq!(code, 0, "{args:?}:\n{stderr}");
+        stderr
+    };
+    let resumed = run(&["run", scene.to_str().unwrap(), "--out", out.to_str().unwrap(), "--resume", "--until", &until]);
+    assert!(resumed.contains("continuing from"), "{resumed}");
+    let straight = out.parent().unwrap().join("straight");
+    run(&["run", scene.to_str().unwrap(), "--out", straight.to_str().unwrap(), "--until", &until]);
+    let read = |dir: &Path| std::fs::read(dir.join("series.csv")).unwrap();
+    assert!(read(&out) == read(&straight), "the resumed series differ from the straight run's");
+}
