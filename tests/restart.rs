@@ -120,7 +120,12 @@ fn a_restart_with_other_state_shaping_settings_is_refused_naming_each_difference
     // A generator that had started (the debris at t = 0).
     let started = edited(&dir, "started.ron", "count: 20", "count: 21");
     let stderr = refused(&started);
-    assert!(stderr.contains("generators that had started[1] (\"debris\")") && stderr.contains("count: 20"), "{stderr}");
+    assert!(stderr.contains("generators[1] (\"debris\", started)") && stderr.contains("count: 20"), "{stderr}");
+    // Debris still to come listed first: the started generators' places, and their
+    // particles' group numbers, would move.
+    let moved = edited(&dir, "moved.ron", "    generators: [\n", "    generators: [\n        (name: \"early\", material: \"debris\", start_time: 0.35, layout: List([(position: (0.3, 0.3, 0.8), radius: 0.04)])),\n");
+    let stderr = refused(&moved);
+    assert!(stderr.contains("keep their place in the list") && stderr.contains("[0, 1, 2, 4]") && stderr.contains("[1, 2, 3, 5]"), "{stderr}");
     // The series of the Csv, whose rows the run continues.
     let series = edited(&dir, "series.ron", "            Mesh(group: \"mesh\"),\n", "");
     let stderr = refused(&series);

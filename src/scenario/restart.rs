@@ -57,14 +57,22 @@ pub fn differences(saved: &Scenario, new: &Scenario, time: f64, dt: f64) -> Vec<
     compare_list(&mut out, "walls", &saved.walls, &new.walls, |w| w.name.clone());
     compare_list(&mut out, "dissipators", &saved.dissipators, &new.dissipators, |_| None);
     // Spawned by the checkpoint: its step began at time − dt, and took what started by then.
-    let started = |g: &&crate::spawn::config::GeneratorSpec| g.start_time <= time - 0.5 * dt;
-    let (a, b): (Vec<_>, Vec<_>) = (saved.generators.iter().filter(started).collect(), new.generators.iter().filter(started).collect());
-    compare_list(&mut out, "generators that had started", &a, &b, |g| g.name.clone());
-    if let Some(k) = new.generators.iter().position(|g| !started(&g)) {
-        if new.generators[k..].iter().any(|g| started(&g)) {
-            out.push(format!(
-                "generators: generator {k} starts after the checkpoint, but a later one had started: list the generators that start later after those that had started (particle ids follow the list)"
-            ));
+    // Those keep their place in the list: their particles' group numbers follow it.
+    let started = |list: &[crate::spawn::config::GeneratorSpec]| -> Vec<(usize, crate::spawn::config::GeneratorSpec)> {
+        list.iter().enumerate().filter(|(_, g)| g.start_time <= time - 0.5 * dt).map(|(k, g)| (k, g.clone())).collect()
+    };
+    let (a, b) = (started(&saved.generators), started(&new.generators));
+    let places = |l: &[(usize, crate::spawn::config::GeneratorSpec)]| l.iter().map(|g| g.0).collect::<Vec<_>>();
+    if places(&a) != places(&b) {
+        out.push(format!(
+            "generators: those that had started by t = {time:.6} s are the entries {:?} of the checkpoint's scenario, {:?} of this one: they keep their place in the list (their particles' group numbers follow it)",
+            places(&a),
+            places(&b)
+        ));
+    } else {
+        for ((k, x), (_, y)) in a.iter().zip(&b) {
+            let label = x.name.as_ref().map_or_else(|| format!("generators[{k}]"), |n| format!("generators[{k}] (\"{n}\", started)"));
+            compare(&mut out, &label, x, y);
         }
     }
     out
