@@ -124,6 +124,12 @@ impl Simulation {
     /// be created is an error naming it) and samples the state at t = 0: ready to run.
     pub fn new(scene: &Scene) -> Result<Self, String> {
         let mut sim = Self::build(scene)?;
+        if let Some(checkpoint) = &scene.start_from {
+            sim.state.load_initial(&mut sim.world, &checkpoint.sections)?;
+            if let Some(why) = crate::spawn::start_overlap(&mut sim.world) {
+                return Err(why);
+            }
+        }
         for plugin in &sim.plugins {
             plugin.open_outputs(&mut sim.world)?;
         }

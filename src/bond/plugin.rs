@@ -73,13 +73,14 @@ impl BondPlugin {
 
 impl Plugin for BondPlugin {
     fn run_state(&self, state: &mut RunState) {
-        state.custom("bond.bonds", save_bonds, restore_bonds);
+        state.custom("bond.bonds", save_bonds, restore_bonds).initial_state();
         // The new build's pending bonds: those among particles the checkpoint holds are gone.
         state.custom("bond.pending", |_| (), |world, ()| {
             let present = world.query_filtered::<(), With<Particle>>().iter(world).count() as u32;
             world.resource_mut::<PendingBonds>().0.retain(|(_, bonds)| bonds.iter().any(|b| b.i.max(b.j) >= present));
             Ok(())
-        });
+        })
+        .initial_state();
         state.part::<formation::PendingAutoBonds, _>("bond.auto_bonds_pending", |p| p.rules.clone(), |p, rules| {
             p.rules = rules;
             Ok(())
@@ -121,13 +122,17 @@ fn save_bonds(world: &mut World) -> Vec<(Bond, BondState, BondForce)> {
     world.query::<(&Bond, &BondState, &BondForce)>().iter(world).map(|(b, s, f)| (*b, *s, *f)).collect()
 }
 
-/// The saved bonds instead of those the build made, in the saved table order.
+/// The saved bonds instead of those the build made among the saved particles, in the saved
+/// table order; the build's bonds of particles the checkpoint does not have follow them.
 fn restore_bonds(world: &mut World, bonds: Vec<(Bond, BondState, BondForce)>) -> Result<(), String> {
+    // The particles are back already, the checkpoint's first.
+    let loaded = world.resource::<crate::world::run_state::LoadedParticles>().0;
+    let others: Vec<(Bond, BondState, BondForce)> = save_bonds(world).into_iter().filter(|b| b.0.i.max(b.0.j) >= loaded).collect();
     let built: Vec<Entity> = world.query_filtered::<Entity, With<Bond>>().iter(world).collect();
     for e in built {
         world.despawn(e);
     }
-    world.spawn_batch(bonds);
+    world.spawn_batch(bonds.into_iter().chain(others));
     world.resource_mut::<BondTopology>().stale = true;
     Ok(())
 }

@@ -171,7 +171,8 @@ impl Plugin for BroadPhasePlugin {
                 saved.reference.clear();
             }
             (saved.skin, saved.r_min) = (new.skin, new.r_min);
-        });
+        })
+        .initial_state();
     }
     fn name(&self) -> &'static str {
         "broad_phase"

@@ -49,16 +49,23 @@ fn save(world: &mut World) -> Vec<SavedParticle> {
     out
 }
 
+/// The saved particles instead of those the build spawned with the same ids; the build's
+/// others (a scene started from the state adds debris at t = 0) follow them. The table is
+/// refilled in id order: row = id.
 fn restore(world: &mut World, saved: Vec<SavedParticle>) -> Result<(), String> {
-    // Those the build spawned at t = 0 go: the table is refilled in id order, row = id.
+    if let Some((k, p)) = saved.iter().enumerate().find(|(k, p)| p.id != *k as u32) {
+        return Err(format!("the checkpoint's particle {k} has id {}: its particles are not numbered in order", p.id));
+    }
+    let others: Vec<SavedParticle> = self::save(world).into_iter().filter(|p| p.id as usize >= saved.len()).collect();
+    if let Some(p) = others.first().filter(|p| p.id as usize != saved.len()) {
+        return Err(format!("the scene's particles at t = 0 start at id {} after the checkpoint's {}: they do not follow them", p.id, saved.len()));
+    }
     let built: Vec<Entity> = world.query_filtered::<Entity, With<Particle>>().iter(world).collect();
     for e in built {
         world.despawn(e);
     }
-    if let Some((k, p)) = saved.iter().enumerate().find(|(k, p)| p.id != *k as u32) {
-        return Err(format!("the checkpoint's particle {k} has id {}: its particles are not numbered in order", p.id));
-    }
-    world.spawn_batch(saved.into_iter().map(|p| ParticleBundle {
+    world.insert_resource(crate::world::run_state::LoadedParticles(saved.len() as u32));
+    world.spawn_batch(saved.into_iter().chain(others).map(|p| ParticleBundle {
         particle: Particle,
         id: ParticleId(p.id),
         position: Position(p.position),
@@ -79,5 +86,5 @@ fn restore(world: &mut World, saved: Vec<SavedParticle>) -> Result<(), String> {
 /// Declares the clock and the particles (first: the plugins' state refers to them).
 pub fn declare(state: &mut RunState) {
     state.resource::<Clock>("clock");
-    state.custom("particles", save, restore);
+    state.custom("particles", save, restore).initial_state();
 }

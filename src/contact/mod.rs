@@ -258,7 +258,15 @@ impl ParticleContactPlugin {
 
 impl Plugin for ParticleContactPlugin {
     fn run_state(&self, state: &mut RunState) {
-        state.resource::<PairContacts>("contact.pairs");
+        state
+            .resource_with_config::<PairContacts>("contact.pairs", |new, saved| {
+                // A scene started from the state may use the other rolling model.
+                if new.keeps_rolling != saved.keeps_rolling {
+                    saved.rolling = if new.keeps_rolling { vec![ContactMoments::default(); saved.shear.len()] } else { Vec::new() };
+                    saved.keeps_rolling = new.keeps_rolling;
+                }
+            })
+            .initial_state();
         state.resource::<PairLosses>("contact.losses");
     }
     fn name(&self) -> &'static str {

@@ -130,6 +130,10 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
         _ => None,
     });
     let checkpoints = crate::checkpoint::plan(asked, !s.outputs.is_empty(), dt, steps, index.particles.count);
+    let start_from = match &s.start_from {
+        Some(file) => Some(Arc::new(start_state(s, &base.join(file), src)?)),
+        None => None,
+    };
     Ok(Scene {
         name: s.name.clone(),
         out_dir,
@@ -145,6 +149,7 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
         walls,
         spawn_times,
         checkpoints,
+        start_from,
         plugins: plugins.0,
         warnings,
     })
@@ -212,4 +217,19 @@ fn choose_dt(solver: &Solver, rayleigh_dt: f64, binding: StepBound, src: &Source
             .with_hint(format!("use damping below {:.3e} 1/s (0.1 / Δt) for quasi-static settling", 0.1 / dt)));
     }
     Ok(dt)
+}
+
+/// The checkpoint a scene starts from, read and checked against the scenario (a located
+/// error names each difference that forbids it).
+fn start_state(s: &Scenario, path: &Path, src: &Source) -> Result<crate::checkpoint::Checkpoint, ScenarioError> {
+    let at = [At::Field("start_from")];
+    let checkpoint = crate::checkpoint::Checkpoint::read(path).map_err(|e| src.error_in(&at, e))?;
+    let saved = super::parse_str(&format!("{} (its scenario)", path.display()), &checkpoint.scenario).map_err(|e| src.error_in(&at, e.to_string()))?;
+    let differences = super::restart::start_differences(&saved, s, checkpoint.time, checkpoint.dt);
+    if !differences.is_empty() {
+        return Err(src
+            .error_in(&at, format!("this scene cannot start from {}:\n  {}", path.display(), differences.join("\n  ")))
+            .with_hint("a scene started from a checkpoint keeps the materials, bond types and generators of the bodies it holds; walls, interactions, solver and later generators may change"));
+    }
+    Ok(checkpoint)
 }

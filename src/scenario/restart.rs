@@ -5,6 +5,7 @@
 //! difference is named with both values.
 
 use super::{load_file, parse_str, Scenario};
+use crate::spawn::config::GeneratorSpec;
 use crate::checkpoint::Checkpoint;
 use std::path::Path;
 use std::fmt::Debug;
@@ -56,23 +57,61 @@ pub fn differences(saved: &Scenario, new: &Scenario, time: f64, dt: f64) -> Vec<
     compare_list(&mut out, "auto_bonds", &saved.auto_bonds, &new.auto_bonds, |_| None);
     compare_list(&mut out, "walls", &saved.walls, &new.walls, |w| w.name.clone());
     compare_list(&mut out, "dissipators", &saved.dissipators, &new.dissipators, |_| None);
+    started_generators(&mut out, saved, new, time, dt);
+    out
+}
+
+/// The generators that had started by the checkpoint (time, dt): the same, at the same
+/// places in the list (their particles' group numbers follow it).
+fn started_generators(out: &mut Vec<String>, saved: &Scenario, new: &Scenario, time: f64, dt: f64) {
     // Spawned by the checkpoint: its step began at time − dt, and took what started by then.
-    // Those keep their place in the list: their particles' group numbers follow it.
-    let started = |list: &[crate::spawn::config::GeneratorSpec]| -> Vec<(usize, crate::spawn::config::GeneratorSpec)> {
+    let started = |list: &[GeneratorSpec]| -> Vec<(usize, GeneratorSpec)> {
         list.iter().enumerate().filter(|(_, g)| g.start_time <= time - 0.5 * dt).map(|(k, g)| (k, g.clone())).collect()
     };
     let (a, b) = (started(&saved.generators), started(&new.generators));
-    let places = |l: &[(usize, crate::spawn::config::GeneratorSpec)]| l.iter().map(|g| g.0).collect::<Vec<_>>();
+    let places = |l: &[(usize, GeneratorSpec)]| l.iter().map(|g| g.0).collect::<Vec<_>>();
     if places(&a) != places(&b) {
         out.push(format!(
             "generators: those that had started by t = {time:.6} s are the entries {:?} of the checkpoint's scenario, {:?} of this one: they keep their place in the list (their particles' group numbers follow it)",
             places(&a),
             places(&b)
         ));
-    } else {
-        for ((k, x), (_, y)) in a.iter().zip(&b) {
-            let label = x.name.as_ref().map_or_else(|| format!("generators[{k}]"), |n| format!("generators[{k}] (\"{n}\", started)"));
-            compare(&mut out, &label, x, y);
+        return;
+    }
+    for ((k, x), (_, y)) in a.iter().zip(&b) {
+        let label = x.name.as_ref().map_or_else(|| format!("generators[{k}]"), |n| format!("generators[{k}] (\"{n}\", started)"));
+        compare(out, &label, x, y);
+    }
+}
+
+/// What keeps a scenario from starting at t = 0 from a checkpoint's bodies (`start_from`):
+/// the materials and bond types their particles and bonds refer to, and the generators that
+/// made them (at the same places, and first in spawn order: every other generator of the
+/// new scenario starts later or is listed after them at the same time). Walls, interactions,
+/// the solver, dissipators and outputs may all differ.
+pub fn start_differences(saved: &Scenario, new: &Scenario, time: f64, dt: f64) -> Vec<String> {
+    let mut out = Vec::new();
+    compare_list(&mut out, "materials", &saved.materials, &new.materials, |m| Some(m.name.clone()));
+    compare_list(&mut out, "bond_types", &saved.bond_types, &new.bond_types, |b| Some(b.name.clone()));
+    let loaded: Vec<usize> = saved.generators.iter().enumerate().filter(|(_, g)| g.start_time <= time - 0.5 * dt).map(|(k, _)| k).collect();
+    for &k in &loaded {
+        let x = &saved.generators[k];
+        let label = x.name.as_ref().map_or_else(|| format!("generators[{k}]"), |n| format!("generators[{k}] (\"{n}\", in the checkpoint)"));
+        match new.generators.get(k) {
+            Some(y) => compare(&mut out, &label, x, y),
+            None => out.push(format!("{label}: this scenario has no generator {k}: keep the generators of the loaded bodies at their places in the list")),
+        }
+    }
+    let last = loaded.iter().map(|&k| (new.generators.get(k).map_or(0.0, |g| g.start_time), k)).max_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    if let Some((t, k)) = last {
+        for (j, g) in new.generators.iter().enumerate().filter(|(j, _)| !loaded.contains(j)) {
+            if (g.start_time, j) < (t, k) {
+                out.push(format!(
+                    "generators[{j}]{}: starts at {} s, before generator {k} of the loaded state in spawn order: list it after the generators the checkpoint holds, or start it later (particle ids follow spawn order)",
+                    g.name.as_ref().map_or_else(String::new, |n| format!(" (\"{n}\")")),
+                    g.start_time
+                ));
+            }
         }
     }
     out

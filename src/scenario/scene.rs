@@ -44,6 +44,8 @@ pub struct Scene {
     pub plugins: Vec<Arc<dyn Plugin>>,
     /// When the run writes checkpoints (`None`: never), the folder relative to `out_dir`.
     pub checkpoints: Option<crate::checkpoint::CheckpointPlan>,
+    /// The checkpoint whose bodies are the state at t = 0 (`start_from`).
+    pub start_from: Option<Arc<crate::checkpoint::Checkpoint>>,
     /// Located warnings: the scene runs, but a setting is unwise (printed by `check` and `run`).
     pub warnings: Vec<ScenarioError>,
 }

@@ -77,20 +77,55 @@ pub fn spawn_due(world: &mut World) {
 }
 
 /// Why a batch due during the run cannot enter: it overlaps a particle already there.
+/// (id, position, radius, motion, material) of a particle.
+type Placed = (u32, DVec3, f64, Motion, u16);
+
+/// The deepest overlap of a particle at `first_new` or after with one before it, among
+/// `placed` (in id order), beyond the tolerance; bonded pairs (`bonds` and those of the
+/// rules at `time`) may overlap.
+fn first_overlap(check: &SpawnCheck, placed: &[Placed], first_new: usize, bonds: impl Iterator<Item = (u32, u32)>, time: f64) -> Option<(Placed, Placed, f64)> {
+    let spheres: Vec<overlap::Sphere> = placed.iter().map(|p| overlap::Sphere { x: p.1, r: p.2, free: p.3 == Motion::Free }).collect();
+    // Ids are rows here.
+    let x: Vec<_> = spheres.iter().map(|s| s.x).collect();
+    let materials: Vec<u16> = placed.iter().map(|p| p.4).collect();
+    let bonded = overlap::bonded_pairs(bonds, &check.rules, time, &x, &materials);
+    let overlap::Overlap::Pair { a, b, depth } = overlap::pair_overlap(&spheres, first_new, &bonded, check.tolerance)? else { return None };
+    Some((placed[a], placed[b], depth))
+}
+
+/// Every particle present, in id order.
+fn placed(world: &mut World) -> Vec<Placed> {
+    let mut q = world.query_filtered::<(&ParticleId, &Position, &Radius, &Motion, &MaterialIndex), With<Particle>>();
+    let mut present: Vec<Placed> = q.iter(world).map(|(id, x, r, m, mat)| (id.0, x.0, r.0, *m, mat.0)).collect();
+    present.sort_unstable_by_key(|p| p.0);
+    present
+}
+
+/// A scene started from a checkpoint's bodies (`start_from`): why its own particles at
+/// t = 0 cannot join them (the first overlap), if they cannot.
+pub fn start_overlap(world: &mut World) -> Option<String> {
+    let check = world.get_resource::<SpawnCheck>()?.clone();
+    let loaded = world.get_resource::<crate::world::run_state::LoadedParticles>()?.0 as usize;
+    let present = placed(world);
+    let bonds: Vec<(u32, u32)> = world.query::<&Bond>().iter(world).map(|b| (b.i, b.j)).collect();
+    let (pa, pb, depth) = first_overlap(&check, &present, loaded, bonds.into_iter(), 0.0)?;
+    Some(format!(
+        "start_from: particle {} of this scene at {:?} overlaps particle {} of the loaded state at {:?} by {depth:.3e} m ({:.0} % of the smaller radius): place the new particles where the settled ones leave space",
+        pb.0,
+        pb.1.to_array(),
+        pa.0,
+        pa.1.to_array(),
+        100.0 * depth / pa.2.min(pb.2)
+    ))
+}
+
 fn refusal(world: &mut World, batch: &SpawnBatch) -> Option<String> {
     let check = world.get_resource::<SpawnCheck>()?.clone();
-    let mut q = world.query_filtered::<(&ParticleId, &Position, &Radius, &Motion, &MaterialIndex), With<Particle>>();
-    let mut present: Vec<_> = q.iter(world).map(|(id, x, r, m, mat)| (id.0, x.0, r.0, *m, mat.0)).collect();
-    present.sort_unstable_by_key(|p| p.0);
+    let mut present = placed(world);
     let first_new = present.len();
+    // The batch's ids follow those present.
     present.extend(batch.particles.iter().map(|p| (p.id.0, p.position.0, p.radius.0, p.motion, p.material.0)));
-    let spheres: Vec<overlap::Sphere> = present.iter().map(|p| overlap::Sphere { x: p.1, r: p.2, free: p.3 == Motion::Free }).collect();
-    // Ids are rows here: the batch's ids follow those present.
-    let x: Vec<_> = spheres.iter().map(|s| s.x).collect();
-    let materials: Vec<u16> = present.iter().map(|p| p.4).collect();
-    let bonded = overlap::bonded_pairs(batch.bonds.iter().map(|b| (b.i, b.j)), &check.rules, batch.start_time, &x, &materials);
-    let overlap::Overlap::Pair { a, b, depth } = overlap::pair_overlap(&spheres, first_new, &bonded, check.tolerance)? else { return None };
-    let (pa, pb) = (present[a], present[b]);
+    let (pa, pb, depth) = first_overlap(&check, &present, first_new, batch.bonds.iter().map(|b| (b.i, b.j)), batch.start_time)?;
     Some(format!(
         "{}: the batch due at t = {} s would create particle {} at {:?} overlapping particle {} at {:?} by {depth:.3e} m ({:.0} % of the smaller radius): \
          the first step would catapult them apart. Spawn it where the space is free, later, or raise solver.overlap_tolerance",
@@ -159,8 +194,12 @@ impl Plugin for SpawnPlugin {
             let time = world.resource::<Clock>().time;
             let mut pending = world.resource_mut::<PendingSpawns>();
             pending.0.retain(|b| b.particles.first().map_or(b.start_time > time, |p| p.id.0 >= present));
+            // The particles there are the reference of the energy entering later (a
+            // continued run then puts its own account back).
+            world.resource_mut::<EnteredEnergy>().counted = present;
             Ok(())
-        });
+        })
+        .initial_state();
         state.resource::<EnteredEnergy>("spawn.entered_energy");
     }
     fn name(&self) -> &'static str {

@@ -17,6 +17,8 @@ struct Entry {
     name: &'static str,
     /// Whether this scene has it (a resource some settings leave out).
     present: fn(&World) -> bool,
+    /// Part of the bodies' state, which another scene may start from ([`RunState::load_initial`]).
+    initial: bool,
     save: SaveFn,
     restore: RestoreFn,
 }
@@ -25,9 +27,26 @@ fn always(_: &World) -> bool {
     true
 }
 
+/// How many particles a checkpoint put back (ids below this): the pieces restored after the
+/// particles tell theirs from those the new build added.
+#[derive(Resource, Clone, Copy, Debug)]
+pub struct LoadedParticles(pub u32);
+
 /// Every piece of run state of a scene, in build order.
 #[derive(Default)]
 pub struct RunState(Vec<Entry>);
+
+/// A piece just declared.
+pub struct Declared<'a>(&'a mut Entry);
+
+impl Declared<'_> {
+    /// The piece is part of the bodies' state (particles, bonds, their contacts), which a
+    /// scene's `start_from` takes as its state at t = 0; the rest (clock, accounts, series)
+    /// starts afresh there.
+    pub fn initial_state(self) {
+        self.0.initial = true;
+    }
+}
 
 fn encode<S: Serialize>(name: &str, value: &S) -> Result<Vec<u8>, String> {
     postcard::to_stdvec(value).map_err(|e| format!("cannot encode the state {name}: {e}"))
@@ -43,16 +62,17 @@ fn missing(name: &str) -> String {
 
 impl RunState {
     /// A resource that is run state through and through (when the scene has it).
-    pub fn resource<R: Resource + Serialize + DeserializeOwned>(&mut self, name: &'static str) {
-        self.resource_with_config::<R>(name, |_, _| {});
+    pub fn resource<R: Resource + Serialize + DeserializeOwned>(&mut self, name: &'static str) -> Declared<'_> {
+        self.resource_with_config::<R>(name, |_, _| {})
     }
 
     /// A resource that also holds configuration: saved whole, and on restore `keep` copies
     /// the configuration the new build set (`new`) into the saved value before it goes in.
-    pub fn resource_with_config<R: Resource + Serialize + DeserializeOwned>(&mut self, name: &'static str, keep: fn(new: &R, saved: &mut R)) {
-        self.0.push(Entry {
+    pub fn resource_with_config<R: Resource + Serialize + DeserializeOwned>(&mut self, name: &'static str, keep: fn(new: &R, saved: &mut R)) -> Declared<'_> {
+        self.push(Entry {
             name,
             present: |world| world.contains_resource::<R>(),
+            initial: false,
             save: Box::new(move |world| encode(name, world.get_resource::<R>().ok_or_else(|| missing(name))?)),
             restore: Box::new(move |world, bytes| {
                 let mut saved = decode::<R>(name, bytes)?;
@@ -60,32 +80,44 @@ impl RunState {
                 world.insert_resource(saved);
                 Ok(())
             }),
-        });
+        })
     }
 
     /// The run-state part `S` of a resource (when the scene has it): `get` takes it out,
     /// `set` puts it into the resource the new build made.
-    pub fn part<R: Resource<Mutability = Mutable>, S: Serialize + DeserializeOwned + 'static>(&mut self, name: &'static str, get: fn(&R) -> S, set: fn(&mut R, S) -> Result<(), String>) {
-        self.0.push(Entry {
+    pub fn part<R: Resource<Mutability = Mutable>, S: Serialize + DeserializeOwned + 'static>(
+        &mut self,
+        name: &'static str,
+        get: fn(&R) -> S,
+        set: fn(&mut R, S) -> Result<(), String>,
+    ) -> Declared<'_> {
+        self.push(Entry {
             name,
             present: |world| world.contains_resource::<R>(),
+            initial: false,
             save: Box::new(move |world| encode(name, &get(world.get_resource::<R>().ok_or_else(|| missing(name))?))),
             restore: Box::new(move |world, bytes| {
                 let value = decode::<S>(name, bytes)?;
                 set(&mut *world.get_resource_mut::<R>().ok_or_else(|| missing(name))?, value)
             }),
-        });
+        })
     }
 
     /// State read and written by hand (entities): `save` gathers it, `restore` puts it into
     /// the new world.
-    pub fn custom<S: Serialize + DeserializeOwned + 'static>(&mut self, name: &'static str, save: fn(&mut World) -> S, restore: fn(&mut World, S) -> Result<(), String>) {
-        self.0.push(Entry {
+    pub fn custom<S: Serialize + DeserializeOwned + 'static>(&mut self, name: &'static str, save: fn(&mut World) -> S, restore: fn(&mut World, S) -> Result<(), String>) -> Declared<'_> {
+        self.push(Entry {
             name,
             present: always,
+            initial: false,
             save: Box::new(move |world| encode(name, &save(world))),
             restore: Box::new(move |world, bytes| restore(world, decode::<S>(name, bytes)?)),
-        });
+        })
+    }
+
+    fn push(&mut self, entry: Entry) -> Declared<'_> {
+        self.0.push(entry);
+        Declared(self.0.last_mut().expect("just pushed"))
     }
 
     /// The pieces this scene has.
@@ -97,6 +129,20 @@ impl RunState {
     pub fn save(&self, world: &mut World) -> Result<Vec<(String, Vec<u8>)>, String> {
         let entries: Vec<&Entry> = self.0.iter().filter(|e| (e.present)(world)).collect();
         entries.into_iter().map(|e| Ok((e.name.to_owned(), (e.save)(world)?))).collect()
+    }
+
+    /// Puts the bodies' state back into a scene that starts from it at t = 0: the pieces
+    /// marked [`Declared::initial_state`] that both have, in declaration order.
+    pub fn load_initial(&self, world: &mut World, sections: &[(String, Vec<u8>)]) -> Result<(), String> {
+        for entry in self.0.iter().filter(|e| e.initial) {
+            if !(entry.present)(world) {
+                continue;
+            }
+            if let Some((_, bytes)) = sections.iter().find(|s| s.0 == entry.name) {
+                (entry.restore)(world, bytes)?;
+            }
+        }
+        Ok(())
     }
 
     /// Puts every piece back. The checkpoint must hold exactly the pieces this scene has:

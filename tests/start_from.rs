@@ -1,0 +1,106 @@
+//! `start_from`: a scene whose state at t = 0 is the bodies of a checkpoint (a net that
+//! settled once), with its own walls and debris, and a clock, accounts and series of its
+//! own. The loaded bodies are exactly the checkpoint's; what would break the state is
+//! refused at the field, with a located error.
+
+mod common;
+use common::*;
+use flexdem::{Scene, Simulation};
+
+/// The net of the restart test, hanging under gravity from its fixed rim, alone.
+const SETTLE: &str = "Scenario(
+    name: \"settle\",
+    solver: (dt: RayleighFraction(0.2), duration: 0.05, gravity: (0, 0, -9.81)),
+    materials: [
+        (name: \"debris\", density: 2500, shear_modulus: 1e9, poisson: 0.2),
+        (name: \"mesh\",   density: 5000, shear_modulus: 3e9, poisson: 0.15),
+    ],
+    interactions: [
+        (between: (\"debris\", \"mesh\"), friction: 0.5, restitution: 0.1),
+        (between: (\"mesh\", \"mesh\"), friction: 0.5, restitution: 0.1),
+        (between: (\"debris\", \"debris\"), friction: 0.5, restitution: 0.1),
+    ],
+    bond_types: [(name: \"mesh\", s_n: 5e8, s_t: 4e8)],
+    generators: [
+        (name: \"mesh\", material: \"mesh\",
+         layout: Net(origin: (0, 0, 0.3), u: (1, 0, 0), v: (0, 1, 0), extent: (0.6, 0.6), opening: 0.12, radius: 0.01, bond: \"mesh\", rim: Fixed)),
+    ],
+    outputs: [Checkpoint(), Csv(file: \"series.csv\", interval: 0.01)],
+)";
+
+/// The impact scene: the settled net, debris above it, a floor.
+fn impact(debris_z: f64, mesh_density: f64) -> String {
+    SETTLE
+        .replace("name: \"settle\"", "name: \"impact\"")
+        .replace("density: 5000", &format!("density: {mesh_density}"))
+        .replace(
+            "    outputs: [Checkpoint(), Csv(file: \"series.csv\", interval: 0.01)],",
+            &format!(
+                "    walls: [(name: \"floor\", material: \"mesh\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))],
+    outputs: [Csv(file: \"series.csv\", interval: 0.01, series: [Kinetic(group: \"debris\", impact: [\"mesh\"])])],
+    start_from: \"settled/checkpoints/step_000005554.checkpoint\","
+            ),
+        )
+        .replace(
+            "rim: Fixed)),\n    ],",
+            &format!("rim: Fixed)),\n        (name: \"debris\", material: \"debris\", velocity: (0, 0, -1), layout: Lattice(radius: 0.04, origin: (0.24, 0.24, {debris_z}), spacing: (0.12, 0.12, 0.1), count: (2, 2, 1))),\n    ],"),
+        )
+}
+
+#[test]
+fn a_scene_started_from_a_settled_net_holds_its_state_at_t0_and_runs_its_own_debris() {
+    let dir = fresh_dir("start-from");
+    let settle = dir.join("settle.ron");
+    std::fs::write(&settle, SETTLE).unwrap();
+    let (code, stderr) = flexdem(&["run", settle.to_str().unwrap(), "--out", dir.join("settled").to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let checkpoint = flexdem::checkpoint::Checkpoint::read(&dir.join("settled/checkpoints/step_000005554.checkpoint")).unwrap();
+    // The settled net, as the checkpoint holds it.
+    let mut settled = Simulation::restart(&Scene::load(&settle).unwrap(), &checkpoint).unwrap();
+    let net = settled.particles();
+    assert!(net.iter().any(|p| p.velocity.z < 0.0), "the net sags during the settling");
+
+    let mut scene = Scene::from_str("impact.ron", &impact(0.36, 5000.0), &dir).unwrap_or_else(|e| panic!("{e}"));
+    scene.out_dir = dir.join("impact");
+    let mut sim = Simulation::new(&scene).unwrap();
+    assert_eq!(sim.clock().step, 0);
+    let start = sim.particles();
+    assert_eq!(start.len(), net.len() + 4, "the net and the 4 debris spheres");
+    let bits = |p: &flexdem::sim::ParticleState| [p.position, p.velocity, p.angular_velocity].map(|v| v.to_array().map(f64::to_bits));
+    for (a, b) in net.iter().zip(&start) {
+        assert_eq!(bits(a), bits(b), "net particle {} is not the settled one", a.id);
+    }
+    assert!(start[net.len()..].iter().all(|p| p.velocity.z == -1.0 && p.position.z > 0.35), "the debris are this scene's");
+    // The bonds are the settled ones (stretched: the net hangs), not fresh unloaded ones.
+    let tension = |sim: &mut Simulation| sim.world.query::<&flexdem::bond::BondState>().iter(&sim.world).map(|b| -b.loads.f_n).fold(0.0, f64::max);
+    let (held, loaded) = (tension(&mut settled), tension(&mut sim));
+    assert!(held > 0.0 && held.to_bits() == loaded.to_bits(), "{held} vs {loaded}");
+    sim.run_steps(scene.step_count(), |_| {}).unwrap();
+    let series = flexdem::diagnostics::SeriesCsv::read(&{
+        sim.finish("impact").unwrap();
+        dir.join("impact/series.csv")
+    })
+    .unwrap();
+    assert_eq!(series.rows[0][0], 0.0, "its own clock");
+    let impact_time = series.column("debris_impact_time_s").unwrap();
+    assert!(series.rows.last().unwrap()[impact_time] > 0.0, "the debris reach the net: {:?}", series.rows.last());
+}
+
+#[test]
+fn a_start_that_would_break_the_state_is_refused_at_the_field() {
+    let dir = fresh_dir("start-from-refused");
+    let settle = dir.join("settle.ron");
+    std::fs::write(&settle, SETTLE).unwrap();
+    assert_eq!(flexdem(&["run", settle.to_str().unwrap(), "--out", dir.join("settled").to_str().unwrap()]).0, 0);
+    // Another density: the loaded particles' masses would not be this scene's.
+    let error = Scene::from_str("impact.ron", &impact(0.36, 6000.0), &dir).unwrap_err().to_string();
+    assert!(error.contains("start_from") && error.contains("materials[1] (\"mesh\")") && error.contains("density: 5000"), "{error}");
+    // Debris where the settled net is.
+    let mut scene = Scene::from_str("impact.ron", &impact(0.249, 5000.0), &dir).unwrap();
+    scene.out_dir = dir.join("impact");
+    let error = Simulation::new(&scene).err().expect("refused");
+    assert!(error.contains("overlaps particle") && error.contains("of the loaded state"), "{error}");
+    // No such checkpoint.
+    let error = Scene::from_str("impact.ron", &impact(0.36, 5000.0).replace("step_000005554", "step_1"), &dir).unwrap_err().to_string();
+    assert!(error.contains("impact.ron:") && error.contains("cannot read the checkpoint"), "{error}");
+}
