@@ -22,6 +22,19 @@ fn every_shipped_scenario_resolves() {
     let files = ron_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios"));
     assert!(files.len() >= 10, "{files:?}");
     for f in &files {
+        // A scene that starts from a settled state resolves once its settling run wrote the
+        // checkpoint (its header says which run): here, everything but that state.
+        let (scenario, _) = flexdem::scenario::load_file(f).unwrap_or_else(|e| panic!("{e}"));
+        if let Some(from) = &scenario.start_from {
+            let checkpoint = f.parent().unwrap().join(from);
+            let text = std::fs::read_to_string(f).unwrap();
+            let settling = text.lines().find(|l| l.contains("flexdem run") && l.contains("_settle.ron") || l.contains("Run first"));
+            assert!(settling.is_some(), "{}: the header names the run that writes {from}", f.display());
+            if !checkpoint.exists() {
+                flexdem::Scene::load_edited(f, |s| s.start_from = None).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+                continue;
+            }
+        }
         flexdem::Scene::load(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
     }
 }

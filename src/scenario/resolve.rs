@@ -223,7 +223,9 @@ fn choose_dt(solver: &Solver, rayleigh_dt: f64, binding: StepBound, src: &Source
 /// error names each difference that forbids it).
 fn start_state(s: &Scenario, path: &Path, src: &Source) -> Result<crate::checkpoint::Checkpoint, ScenarioError> {
     let at = [At::Field("start_from")];
-    let checkpoint = crate::checkpoint::Checkpoint::read(path).map_err(|e| src.error_in(&at, e))?;
+    let checkpoint = crate::checkpoint::Checkpoint::read(path).map_err(|e| {
+        src.error_in(&at, e).with_hint("run the scenario that writes this checkpoint first (its `Checkpoint` output; a shipped scene's header names that run), or give the path of one, relative to this file")
+    })?;
     let saved = super::parse_str(&format!("{} (its scenario)", path.display()), &checkpoint.scenario).map_err(|e| src.error_in(&at, e.to_string()))?;
     let differences = super::restart::start_differences(&saved, s, checkpoint.time, checkpoint.dt);
     if !differences.is_empty() {
