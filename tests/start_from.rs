@@ -104,3 +104,57 @@ fn a_start_that_would_break_the_state_is_refused_at_the_field() {
     let error = Scene::from_str("impact.ron", &impact(0.36, 5000.0).replace("step_000005554", "step_1"), &dir).unwrap_err().to_string();
     assert!(error.contains("impact.ron:") && error.contains("cannot read the checkpoint"), "{error}");
 }
+
+/// Spheres poured behind a gate in a box; the gate goes at 0.3 s (`remove_at` here, or by
+/// starting a gateless scene from the state at 0.3 s).
+fn gate_box(name: &str, duration: f64, gate: &str, extra: &str) -> String {
+    format!(
+        "Scenario(
+    name: \"{name}\",
+    solver: (dt: Fixed(1e-4), duration: {duration}, gravity: (0, 0, -9.81)),
+    materials: [(name: \"rock\", density: 2500, shear_modulus: 1e7, poisson: 0.25)],
+    interactions: [(between: (\"rock\", \"rock\"), friction: 0.5, rolling_friction: 0.1, restitution: 0.3)],
+    generators: [(name: \"pile\", material: \"rock\",
+                  layout: RandomBox(radius_min: 0.01, radius_max: 0.015, count: 300, min: (0, 0, 0.02), max: (0.15, 0.2, 0.3), seed: 5))],
+    walls: [
+        (name: \"floor\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1))),
+        {gate}
+        (name: \"back\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (1, 0, 0))),
+        (name: \"end\", material: \"rock\", shape: Plane(point: (0.6, 0, 0), normal: (-1, 0, 0))),
+    ],
+    {extra}
+)"
+    )
+}
+
+#[test]
+fn starting_a_gateless_scene_from_the_settled_state_is_bit_for_bit_the_gate_removed_at_that_instant() {
+    let dir = fresh_dir("start-from-gate");
+    let gate = "(name: \"gate\", material: \"rock\", REMOVE shape: Plane(point: (0.15, 0, 0), normal: (-1, 0, 0))),";
+    // Straight: the gate is removed during step 3001 (0.30005 s), after 3000 steps of settling.
+    let mut straight = Simulation::new(&Scene::from_str("straight.ron", &gate_box("straight", 0.6, &gate.replace("REMOVE ", "remove_at: 0.30005, "), ""), &dir).unwrap()).unwrap();
+    straight.run_steps(6000, |_| {}).unwrap();
+    // Settled for 3000 steps, written at the end; then a scene without the gate from it.
+    let settle = dir.join("settle.ron");
+    std::fs::write(&settle, gate_box("settle", 0.3, &gate.replace("REMOVE ", ""), "outputs: [Checkpoint()],")).unwrap();
+    let (code, stderr) = flexdem(&["run", settle.to_str().unwrap(), "--out", dir.join("settled").to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    // With a series that reads the wall contacts at t = 0, before the first step.
+    let release = gate_box(
+        "release",
+        0.3,
+        "",
+        "start_from: \"settled/checkpoints/step_000003000.checkpoint\",
+    outputs: [Csv(file: \"series.csv\", interval: 0.01, series: [Force(name: \"floor\", group: \"pile\", on: [\"floor\"], normal: (0, 0, -1))])],",
+    );
+    let mut scene = Scene::from_str("release.ron", &release, &dir).unwrap_or_else(|e| panic!("{e}"));
+    scene.out_dir = dir.join("released");
+    let mut released = Simulation::new(&scene).unwrap();
+    released.run_steps(3000, |_| {}).unwrap();
+    let (a, b) = (straight.particles(), released.particles());
+    assert!(a.iter().any(|p| p.position.x > 0.2), "the pile flows once the gate is gone");
+    let bits = |p: &flexdem::sim::ParticleState| [p.position, p.velocity, p.angular_velocity].map(|v| v.to_array().map(f64::to_bits));
+    for (p, q) in a.iter().zip(&b) {
+        assert_eq!(bits(p), bits(q), "particle {} differs", p.id);
+    }
+}

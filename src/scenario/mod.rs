@@ -64,7 +64,8 @@ pub struct Scenario {
     pub outputs: Vec<OutputSpec>,
     /// A checkpoint (path relative to this file) whose bodies are this scene's state at
     /// t = 0: its particles, bonds and their contacts (a packing or a net that settled once);
-    /// the clock, the energy accounts and the series start afresh, and walls, interactions,
+    /// the contacts with the walls both scenes share keep their histories; the clock, the
+    /// energy accounts and the series start afresh, and walls, interactions,
     /// solver and later generators may differ (`scenario::restart::start_differences`).
     #[serde(default)]
     pub start_from: Option<String>,

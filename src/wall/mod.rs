@@ -50,7 +50,7 @@ use sided::sided_contact;
 pub struct WallIndex(pub u16);
 
 /// Candidate (wall, element) pairs per particle, with their contact history.
-#[derive(Resource, Debug, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Resource, Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct WallContacts {
     /// Skin, m.
     pub skin: f64,
@@ -492,6 +492,71 @@ impl WallContactPlugin {
     }
 }
 
+/// The wall contacts with what identifies each wall (name, material, shape, velocity), by
+/// index: a scene started from them keeps the histories on the walls it shares.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedContacts {
+    walls: Vec<String>,
+    contacts: WallContacts,
+}
+
+fn wall_identities(world: &mut World) -> Vec<String> {
+    let mut walls: Vec<(WallIndex, String)> =
+        world.query::<(&WallIndex, &Wall)>().iter(world).map(|(i, w)| (*i, format!("{} {} {:?} {:?}", w.name, w.material, w.shape, w.velocity))).collect();
+    walls.sort_by_key(|w| w.0);
+    walls.into_iter().map(|w| w.1).collect()
+}
+
+fn save_contacts(world: &mut World) -> SavedContacts {
+    SavedContacts { walls: wall_identities(world), contacts: world.resource::<WallContacts>().clone() }
+}
+
+/// A continued run: the contacts as they were, with the new build's settings.
+fn restore_contacts(world: &mut World, saved: SavedContacts) -> Result<(), String> {
+    let mut contacts = saved.contacts;
+    let new = world.resource::<WallContacts>();
+    if new.skin != contacts.skin {
+        contacts.reference.clear(); // built for another skin: rebuilt at the next step
+    }
+    contacts.skin = new.skin;
+    contacts.wall_material.clone_from(&new.wall_material);
+    world.insert_resource(contacts);
+    Ok(())
+}
+
+/// A scene started from the state: the candidates of the walls it shares (same name,
+/// material, shape and velocity) keep their histories under the walls' new indices, the
+/// others go; the list is rebuilt at the first step (the histories follow their keys).
+fn start_contacts(world: &mut World, saved: SavedContacts) -> Result<(), String> {
+    let now = wall_identities(world);
+    let index: Vec<Option<u16>> = saved.walls.iter().map(|w| now.iter().position(|n| n == w).map(|k| k as u16)).collect();
+    let old = saved.contacts;
+    let mut fresh = std::mem::take(&mut *world.resource_mut::<WallContacts>());
+    let particles = old.start.len().saturating_sub(1);
+    let (mut keys, mut shear, mut rolling, mut start) = (Vec::new(), Vec::new(), Vec::new(), vec![0u32]);
+    for p in 0..particles {
+        let mut group: Vec<((u16, u32), usize)> =
+            (old.start[p] as usize..old.start[p + 1] as usize).filter_map(|k| index[old.keys[k].0 as usize].map(|w| ((w, old.keys[k].1), k))).collect();
+        group.sort_by_key(|g| g.0);
+        for (key, k) in group {
+            keys.push(key);
+            shear.push(old.shear[k]);
+            if fresh.keeps_rolling && old.keeps_rolling {
+                rolling.push(old.rolling[k]);
+            }
+        }
+        start.push(keys.len() as u32);
+    }
+    if fresh.keeps_rolling && !old.keeps_rolling {
+        rolling = vec![ContactMoments::default(); keys.len()];
+    }
+    // Not touching until the first step computes them (what the t = 0 sample reads).
+    (fresh.normal, fresh.force, fresh.geometry) = (vec![0.0; keys.len()], vec![DVec3::ZERO; keys.len()], vec![(DVec3::ZERO, 0.0); keys.len()]);
+    (fresh.keys, fresh.shear, fresh.rolling, fresh.start) = (keys, shear, rolling, start);
+    world.insert_resource(fresh);
+    Ok(())
+}
+
 /// The walls' displacements, by wall index.
 fn save_offsets(world: &mut World) -> Vec<DVec3> {
     let mut walls: Vec<(WallIndex, DVec3)> = world.query::<(&WallIndex, &WallOffset)>().iter(world).map(|(i, o)| (*i, o.0)).collect();
@@ -510,13 +575,7 @@ fn restore_offsets(world: &mut World, offsets: Vec<DVec3>) -> Result<(), String>
 impl Plugin for WallContactPlugin {
     fn run_state(&self, state: &mut RunState) {
         state.custom("wall.offsets", save_offsets, restore_offsets);
-        state.resource_with_config::<WallContacts>("wall.contacts", |new, saved| {
-            if new.skin != saved.skin {
-                saved.reference.clear(); // built for another skin: rebuilt at the next step
-            }
-            saved.skin = new.skin;
-            saved.wall_material.clone_from(&new.wall_material);
-        });
+        state.custom_initial("wall.contacts", save_contacts, restore_contacts, start_contacts);
         state.part::<WallPenetration, _>("wall.penetration", |p| (p.beyond_warning, p.deepest.clone()), |p, (n, deepest)| {
             (p.beyond_warning, p.deepest) = (n, deepest);
             Ok(())

@@ -19,6 +19,8 @@ struct Entry {
     present: fn(&World) -> bool,
     /// Part of the bodies' state, which another scene may start from ([`RunState::load_initial`]).
     initial: bool,
+    /// How such a scene takes it, if not as a continued run does.
+    restore_initial: Option<RestoreFn>,
     save: SaveFn,
     restore: RestoreFn,
 }
@@ -73,6 +75,7 @@ impl RunState {
             name,
             present: |world| world.contains_resource::<R>(),
             initial: false,
+            restore_initial: None,
             save: Box::new(move |world| encode(name, world.get_resource::<R>().ok_or_else(|| missing(name))?)),
             restore: Box::new(move |world, bytes| {
                 let mut saved = decode::<R>(name, bytes)?;
@@ -95,6 +98,7 @@ impl RunState {
             name,
             present: |world| world.contains_resource::<R>(),
             initial: false,
+            restore_initial: None,
             save: Box::new(move |world| encode(name, &get(world.get_resource::<R>().ok_or_else(|| missing(name))?))),
             restore: Box::new(move |world, bytes| {
                 let value = decode::<S>(name, bytes)?;
@@ -110,9 +114,24 @@ impl RunState {
             name,
             present: always,
             initial: false,
+            restore_initial: None,
             save: Box::new(move |world| encode(name, &save(world))),
             restore: Box::new(move |world, bytes| restore(world, decode::<S>(name, bytes)?)),
         })
+    }
+
+    /// As [`RunState::custom`], part of the bodies' state, which a scene started from it
+    /// takes with `restore_initial` (its settings may differ: other walls).
+    pub fn custom_initial<S: Serialize + DeserializeOwned + 'static>(
+        &mut self,
+        name: &'static str,
+        save: fn(&mut World) -> S,
+        restore: fn(&mut World, S) -> Result<(), String>,
+        restore_initial: fn(&mut World, S) -> Result<(), String>,
+    ) {
+        let entry = self.custom(name, save, restore).0;
+        entry.initial = true;
+        entry.restore_initial = Some(Box::new(move |world, bytes| restore_initial(world, decode::<S>(name, bytes)?)));
     }
 
     fn push(&mut self, entry: Entry) -> Declared<'_> {
@@ -139,7 +158,7 @@ impl RunState {
                 continue;
             }
             if let Some((_, bytes)) = sections.iter().find(|s| s.0 == entry.name) {
-                (entry.restore)(world, bytes)?;
+                (entry.restore_initial.as_ref().unwrap_or(&entry.restore))(world, bytes)?;
             }
         }
         Ok(())
