@@ -193,7 +193,7 @@ impl Simulation {
             ));
         }
         let mut sim = Self::build(scene)?;
-        let this = Checkpoint::new("", 0, 0.0, 0.0, Vec::new()).written_by;
+        let this = crate::checkpoint::this_flexdem();
         sim.state.restore(&mut sim.world, &checkpoint.sections).map_err(|e| {
             if checkpoint.written_by == this { e } else { format!("{e} (the checkpoint was written by {}, this is {this})", checkpoint.written_by) }
         })?;

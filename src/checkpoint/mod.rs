@@ -2,12 +2,13 @@
 //! bit for bit.
 //!
 //! A checkpoint holds the scenario text that wrote it, the clock, and every piece of run
-//! state the plugins declared ([`crate::world::run_state::RunState`]: particles, contact histories, bonds,
-//! dissipators, spawn progress, energy accumulators, the series so far). A restart builds
-//! the scene from its own scenario, which must match the checkpoint's except where
-//! [`crate::scenario::restart`] allows (duration, outputs, generators that have not started), then puts the
-//! state back. The series CSV and the broken-bond log of a restarted run hold the whole run
-//! from t = 0; the recording and the dumps hold what happens after the restart.
+//! state the plugins declared ([`crate::world::run_state::RunState`]: particles, contact
+//! histories, bonds, dissipators, spawn progress, energy accumulators, the series so far).
+//! A restart builds the scene from its own scenario, which must match the checkpoint's
+//! except where [`crate::scenario::restart`] allows (duration, outputs, generators that have
+//! not started), then puts the state back. The series CSV and the broken-bond log of a
+//! restarted run hold the whole run from t = 0; its recording (a file of its own) holds the
+//! frames after the restart. A scene's `start_from` takes only the bodies' state, at t = 0.
 
 pub mod particles;
 
@@ -33,7 +34,7 @@ pub struct Checkpoint {
     pub step: u64,
     /// Simulated time, s.
     pub time: f64,
-    /// The time step, s (a restart with another step is allowed, and said).
+    /// The time step, s (a continued run keeps it; a scene started from it may change it).
     pub dt: f64,
     /// The encoded run state, by name.
     pub sections: Vec<(String, Vec<u8>)>,
@@ -42,7 +43,7 @@ pub struct Checkpoint {
 impl Checkpoint {
     /// A checkpoint of the given state.
     pub fn new(scenario: &str, step: u64, time: f64, dt: f64, sections: Vec<(String, Vec<u8>)>) -> Self {
-        let written_by = format!("flexdem {} ({})", env!("CARGO_PKG_VERSION"), env!("FLEXDEM_COMMIT"));
+        let written_by = this_flexdem();
         Checkpoint { magic: MAGIC.to_owned(), format: FORMAT, written_by, scenario: scenario.to_owned(), step, time, dt, sections }
     }
 
@@ -68,6 +69,11 @@ impl Checkpoint {
         }
         postcard::from_bytes(&bytes).map_err(|e| format!("the checkpoint {} is damaged ({e}): it was cut short or changed", path.display()))
     }
+}
+
+/// `flexdem 0.1.0 (<commit>)`: the version and commit a checkpoint records.
+pub fn this_flexdem() -> String {
+    format!("flexdem {} ({})", env!("CARGO_PKG_VERSION"), env!("FLEXDEM_COMMIT"))
 }
 
 /// When a run writes checkpoints, and where.
