@@ -133,3 +133,35 @@ fn a_run_stopped_by_sigint_resumes_bit_for_bit_from_the_checkpoint_of_its_stop()
     let read = |dir: &Path| std::fs::read(dir.join("series.csv")).unwrap();
     assert!(read(&out) == read(&straight), "the resumed series differ from the straight run's");
 }
+
+#[test]
+fn a_continued_recording_opens_on_the_state_it_continues_from() {
+    // Its earliest data on the sim_time timeline, particles and series alike, is the frame of
+    // the checkpoint's instant: the viewer opens where the particles are.
+    let dir = common::fresh_dir("interrupt-recording");
+    let out = dir.join("run");
+    let run = |args: &[&str]| {
+        let (code, stderr) = common::flexdem(args);
+        assert_eq!(code, 0, "{args:?}:\n{stderr}");
+    };
+    run(&["run", "tests/restart_net.ron", "--out", out.to_str().unwrap(), "--until", "0.25"]);
+    run(&["run", "tests/restart_net.ron", "--out", out.to_str().unwrap(), "--resume"]);
+    let first = flexdem::checkpoint::written(&out.join("checkpoints"))[0].clone();
+    let restart = flexdem::checkpoint::Checkpoint::read(&first).unwrap().time;
+    let stem = first.file_stem().unwrap().to_str().unwrap().to_owned();
+    let bytes = std::fs::read(out.join(format!("run.from_{stem}.rrd"))).unwrap();
+    let (mut earliest_frame, mut earliest_any) = (i64::MAX, i64::MAX);
+    for msg in DecoderApp::decode_eager(std::io::BufReader::new(&bytes[..])).unwrap() {
+        let LogMsg::ArrowMsg(_, arrow) = msg.unwrap() else { continue };
+        let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
+        let Some(times) = chunk.timelines().iter().find(|(name, _)| name.as_str() == "sim_time").map(|(_, c)| c.times_raw().to_vec()) else { continue };
+        let min = times.iter().copied().min().unwrap_or(i64::MAX);
+        earliest_any = earliest_any.min(min);
+        if chunk.entity_path().to_string() == "/world/particles" {
+            earliest_frame = earliest_frame.min(min);
+        }
+    }
+    let ns = (restart * 1e9).round() as i64;
+    assert!((earliest_frame - ns).abs() <= 1, "first frame at {earliest_frame} ns, the checkpoint at {ns} ns");
+    assert_eq!(earliest_any, earliest_frame, "nothing before the state it continues from");
+}

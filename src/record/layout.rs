@@ -58,8 +58,9 @@ fn groups(columns: &[Column]) -> Vec<(String, Vec<String>)> {
 }
 
 /// Sends the layout for a recording of a run lasting `duration` s whose series are
-/// `columns` (time excluded).
-pub fn send_layout(rec: &rerun::RecordingStream, columns: &[Column], duration: f64) -> rerun::RecordingStreamResult<()> {
+/// `columns` (time excluded), whose frames start at `from` s (a continued run's: it plays
+/// what is left in the same minute).
+pub fn send_layout(rec: &rerun::RecordingStream, columns: &[Column], duration: f64, from: f64) -> rerun::RecordingStreamResult<()> {
     let scene = Spatial3DView::new("scene").with_origin("/world");
     let tabs: Vec<rerun::blueprint::ContainerLike> = groups(columns)
         .into_iter()
@@ -70,7 +71,7 @@ pub fn send_layout(rec: &rerun::RecordingStream, columns: &[Column], duration: f
     let time = TimePanel::new()
         .with_state(PanelState::Collapsed)
         .with_timeline("sim_time")
-        .with_playback_speed(duration / VIEWING_SECONDS)
+        .with_playback_speed((duration - from).max(f64::MIN_POSITIVE) / VIEWING_SECONDS)
         .with_play_state(PlayState::Playing)
         .with_loop_mode(LoopMode::All);
     Blueprint::new(root)

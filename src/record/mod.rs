@@ -47,6 +47,8 @@ pub struct Recorder {
     plane_square: (DVec3, f64),
     max_speed: Option<f64>,
     max_tension: Option<f64>,
+    /// The series and the duration the layout was made for.
+    layout: (Vec<crate::diagnostics::Column>, f64),
 }
 
 fn to_f32(v: DVec3) -> [f32; 3] {
@@ -164,19 +166,16 @@ pub fn record_series(clock: Res<Clock>, table: Option<Res<SeriesTable>>, recorde
     if table.sampled_step != Some(clock.step) {
         return;
     }
+    let row = table.rows.last().expect("a row was just sampled");
     recorder.rec.set_time_sequence("step", clock.step as i64);
-    if let Err(e) = log_row(&recorder.rec, &table.columns, table.rows.last().expect("a row was just sampled")) {
-        failure.report(format!("cannot record the series in {}: {e}", recorder.path.display()));
+    recorder.rec.set_duration_secs("sim_time", row[0]);
+    for (column, value) in table.columns.iter().zip(row).skip(1) {
+        if value.is_finite()
+            && let Err(e) = recorder.rec.log(format!("series/{}", column.header()), &rerun::Scalars::single(*value))
+        {
+            failure.report(format!("cannot record the series in {}: {e}", recorder.path.display()));
+        }
     }
-}
-
-/// One row of the series, at its time.
-fn log_row(rec: &rerun::RecordingStream, columns: &[crate::diagnostics::Column], row: &[f64]) -> rerun::RecordingStreamResult<()> {
-    rec.set_duration_secs("sim_time", row[0]);
-    for (column, value) in columns.iter().zip(row).skip(1).filter(|(_, v)| v.is_finite()) {
-        rec.log(format!("series/{}", column.header()), &rerun::Scalars::single(*value))?;
-    }
-    Ok(())
 }
 
 /// The Rerun recorder; on when the scenario asks for an `Rrd` output.
@@ -223,7 +222,8 @@ impl Plugin for RecordPlugin {
                 .map(|(n, u)| crate::diagnostics::Column::new(n, u))
                 .to_vec(),
         };
-        layout::send_layout(&rec, &columns, ctx.steps as f64 * ctx.dt).map_err(|e| format!("cannot write the viewer layout: {e}"))?;
+        let duration = ctx.steps as f64 * ctx.dt;
+        layout::send_layout(&rec, &columns, duration, 0.0).map_err(|e| format!("cannot write the viewer layout: {e}"))?;
         let plane_square = ctx.index.particles.plane_square();
         let dt = ctx.dt;
         let interval_steps = ((interval / dt).round() as u64).max(1);
@@ -234,7 +234,7 @@ impl Plugin for RecordPlugin {
         // The wall plugin, built before this one, has spawned the walls.
         log_walls(&rec, world, plane_square, false).map_err(|e| format!("cannot record the walls: {e}"))?;
         let path = ctx.out_dir.join(&self.path);
-        world.insert_resource(Recorder { rec, path, opened: false, interval_steps, last_frame: None, plane_square, max_speed, max_tension });
+        world.insert_resource(Recorder { rec, path, opened: false, interval_steps, last_frame: None, plane_square, max_speed, max_tension, layout: (columns, duration) });
         // Until the recording is closed (finish_outputs takes it).
         let open = resource_exists::<Recorder>;
         schedule.add_systems((record_frame, record_series).chain().run_if(open).in_set(OutputSystems::Recording));
@@ -256,14 +256,18 @@ impl Plugin for RecordPlugin {
         // What was logged in memory so far goes to the file first.
         recorder.rec.save(&recorder.path).map_err(|e| format!("cannot create the recording {}: {e}", recorder.path.display()))?;
         recorder.opened = true;
-        // A restarted run: the series before the checkpoint (its frames are in the first run's).
-        let (rec, path) = (recorder.rec.clone(), recorder.path.clone());
-        if let Some(table) = world.get_resource::<SeriesTable>() {
-            for row in &table.rows {
-                log_row(&rec, &table.columns, row).map_err(|e| format!("cannot record the series in {}: {e}", path.display()))?;
-            }
+        if step == 0 {
+            return Ok(());
         }
-        Ok(())
+        // A continued run: it opens on the state it continues from and plays what is left
+        // in the same minute (the frames and series before are in the first run's file;
+        // series logged here from t = 0 would open the viewer where no particle is yet).
+        let (rec, path) = (recorder.rec.clone(), recorder.path.clone());
+        let failed = |e: rerun::RecordingStreamError| format!("cannot write the recording {}: {e}", path.display());
+        let (columns, duration) = recorder.layout.clone();
+        recorder.last_frame = Some(step);
+        layout::send_layout(&rec, &columns, duration, world.resource::<Clock>().time).map_err(failed)?;
+        log_frame(world).map_err(failed)
     }
 
     fn finish_outputs(&self, world: &mut World, _scenario: &str) -> Result<Vec<std::path::PathBuf>, String> {
