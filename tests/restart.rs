@@ -130,6 +130,9 @@ fn a_restart_with_other_state_shaping_settings_is_refused_naming_each_difference
     let series = edited(&dir, "series.ron", "            Mesh(group: \"mesh\"),\n", "");
     let stderr = refused(&series);
     assert!(stderr.contains("outputs: Csv: the series differ"), "{stderr}");
+    // Up to a time the checkpoint has passed: nothing would run, yet it would say "done".
+    let (code, stderr) = flexdem(&["run", SCENARIO, "--out", &out(&dir, "refused"), "--until", "0.1", "--restart", checkpoint.to_str().unwrap()]);
+    assert!(code == 2 && stderr.contains("nothing is left to run"), "{stderr}");
     // Into the folder that holds the checkpoint, which the run would empty.
     let (code, stderr) = flexdem(&["run", SCENARIO, "--out", &first, "--restart", checkpoint.to_str().unwrap()]);
     assert!(code == 2 && stderr.contains("inside the run folder") && checkpoint.exists(), "{stderr}");

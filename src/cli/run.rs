@@ -61,7 +61,18 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>, fro
         }
     };
     // Read before the folder is emptied too: it may be in it.
+    let total = steps.unwrap_or(scene.step_count());
     let checkpoint = match from.as_ref().map(|f| starting_point(scene, scenario, f)) {
+        // Nothing left to run would end "done" without running what was asked.
+        Some(Ok(c)) if c.step >= total => {
+            eprintln!(
+                "error: the checkpoint is at t = {:.6} s (step {}), and this run ends at t = {:.6} s (step {total}): nothing is left to run\n  = hint: raise solver.duration, or give a later --until",
+                c.time,
+                c.step,
+                total as f64 * scene.dt
+            );
+            return ExitCode::from(2);
+        }
         Some(Ok(c)) => Some(c),
         Some(Err(e)) => {
             eprintln!("error: {e}");
@@ -93,7 +104,6 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>, fro
     sim.stop_on(stop);
     sim.write_checkpoints(&String::from_utf8_lossy(&text));
     let first = sim.clock().step;
-    let total = steps.unwrap_or(sim.total_steps);
     let record = RunRecord { scenario, text: &text, name: &scene.name, threads: rayon::current_num_threads(), dt: scene.dt, steps: total };
     if let Err(e) = run_folder::start(&scene.out_dir, &record) {
         eprintln!("error: {e}");

@@ -61,14 +61,19 @@ pub fn differences(saved: &Scenario, new: &Scenario, time: f64, dt: f64) -> Vec<
     out
 }
 
+/// Whether a generator's particles were spawned by a checkpoint at `time` with step `dt`:
+/// its last step began at time − dt, and took what had started by then.
+fn started(g: &GeneratorSpec, time: f64, dt: f64) -> bool {
+    g.start_time <= time - 0.5 * dt
+}
+
 /// The generators that had started by the checkpoint (time, dt): the same, at the same
 /// places in the list (their particles' group numbers follow it).
 fn started_generators(out: &mut Vec<String>, saved: &Scenario, new: &Scenario, time: f64, dt: f64) {
-    // Spawned by the checkpoint: its step began at time − dt, and took what started by then.
-    let started = |list: &[GeneratorSpec]| -> Vec<(usize, GeneratorSpec)> {
-        list.iter().enumerate().filter(|(_, g)| g.start_time <= time - 0.5 * dt).map(|(k, g)| (k, g.clone())).collect()
+    let spawned = |list: &[GeneratorSpec]| -> Vec<(usize, GeneratorSpec)> {
+        list.iter().enumerate().filter(|(_, g)| started(g, time, dt)).map(|(k, g)| (k, g.clone())).collect()
     };
-    let (a, b) = (started(&saved.generators), started(&new.generators));
+    let (a, b) = (spawned(&saved.generators), spawned(&new.generators));
     let places = |l: &[(usize, GeneratorSpec)]| l.iter().map(|g| g.0).collect::<Vec<_>>();
     if places(&a) != places(&b) {
         out.push(format!(
@@ -93,7 +98,7 @@ pub fn start_differences(saved: &Scenario, new: &Scenario, time: f64, dt: f64) -
     let mut out = Vec::new();
     compare_list(&mut out, "materials", &saved.materials, &new.materials, |m| Some(m.name.clone()));
     compare_list(&mut out, "bond_types", &saved.bond_types, &new.bond_types, |b| Some(b.name.clone()));
-    let loaded: Vec<usize> = saved.generators.iter().enumerate().filter(|(_, g)| g.start_time <= time - 0.5 * dt).map(|(k, _)| k).collect();
+    let loaded: Vec<usize> = saved.generators.iter().enumerate().filter(|(_, g)| started(g, time, dt)).map(|(k, _)| k).collect();
     for &k in &loaded {
         let x = &saved.generators[k];
         let label = x.name.as_ref().map_or_else(|| format!("generators[{k}]"), |n| format!("generators[{k}] (\"{n}\", in the checkpoint)"));
