@@ -16,9 +16,10 @@
 //!    constant loads and global damping (and, later, dissipators).
 //! 8. [`Stage::IntegrateFinal`]: second half-kick, stability watchdog, clock advance.
 //! 9. [`Stage::Diagnostics`]: the energy terms that accrue over a step (losses, input work;
-//!    while the ledger is written), the energy watch, then the series sampled at their interval.
+//!    while the ledger is written), the energy watch, the events (an impact, the first
+//!    break: detected at the step they happen), then the series sampled at their interval.
 //! 10. [`Stage::Record`]: a Rerun frame every recording interval, the broken-bond log and
-//!     the particle and bond dumps (each when asked for).
+//!     the particle and bond dumps (each when asked for, at times or on events).
 //!
 //! Inside a stage, plugins that add to the same sum take their place through the sub-sets
 //! declared below ([`SpawnSystems`], [`ContactSystems`], [`PostForceSystems`],
@@ -109,6 +110,8 @@ pub enum DiagnosticsSystems {
     Terms,
     /// The energy watch reads the terms.
     Watch,
+    /// Events (an impact, the first break) are detected at the step they happen.
+    Events,
     /// The series are sampled and their row committed.
     Series,
 }
@@ -178,7 +181,7 @@ pub fn new_step_schedule() -> Schedule {
             .in_set(Stage::PostForce),
     );
     schedule.configure_sets(
-        (DiagnosticsSystems::MidStep, DiagnosticsSystems::Terms, DiagnosticsSystems::Watch, DiagnosticsSystems::Series)
+        (DiagnosticsSystems::MidStep, DiagnosticsSystems::Terms, DiagnosticsSystems::Watch, DiagnosticsSystems::Events, DiagnosticsSystems::Series)
             .chain()
             .in_set(Stage::Diagnostics),
     );

@@ -177,7 +177,7 @@ fn python_reads_the_csv_frame() {
 #[test]
 fn bad_dump_outputs_are_refused_where_they_are_written() {
     let cases = [
-        ("Particles(dir: \"d\")", "without `interval` or `times`"),
+        ("Particles(dir: \"d\")", "without `interval`, `times` or `events`"),
         ("Particles(times: [0.01, 0.5])", "the time 0.5 s is after the end of the run"),
         ("Particles(times: [-1])", "expected a number ≥ 0"),
     ];
@@ -203,16 +203,8 @@ fn bad_dump_outputs_are_refused_where_they_are_written() {
 #[test]
 fn the_broken_bond_log_holds_each_break_as_it_happens() {
     let dir = common::fresh_dir("dump-broken");
-    let text = "(name: \"pull\", solver: (dt: Fixed(1e-5), duration: 0.02),
-        materials: [(name: \"a\", density: 2500, shear_modulus: 1e8, poisson: 0.25),
-                    (name: \"b\", density: 2500, shear_modulus: 1e8, poisson: 0.25)],
-        interactions: [(between: (\"a\", \"b\"), friction: 0.3, restitution: 0.5)],
-        bond_types: [(name: \"weak\", s_n: 1e10, s_t: 1e10, sigma_c: 1e6, tau_c: 1e9, radius: Scale(0.5))],
-        auto_bonds: [(between: (\"a\", \"b\"), contact_radius: 0.012, bond: \"weak\")],
-        generators: [(material: \"a\", motion: Fixed, layout: List([(position: (0, 0, 0), radius: 0.01)])),
-                     (material: \"b\", motion: Driven, velocity: (0.01, 0, 0), layout: List([(position: (0.02, 0, 0), radius: 0.01)]))],
-        outputs: [Csv(file: \"series.csv\", interval: 0.001)])";
-    let mut scene = common::scene(text);
+    let text = common::pull_scene(0.02, "Csv(file: \"series.csv\", interval: 0.001)");
+    let mut scene = common::scene(&text);
     scene.out_dir = dir.clone();
     let mut sim = Simulation::new(&scene).unwrap();
     sim.run_steps(1500, |_| {}).unwrap();

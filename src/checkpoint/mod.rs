@@ -19,7 +19,8 @@ use std::path::{Path, PathBuf};
 /// First field of every checkpoint file.
 const MAGIC: &str = "flexdem checkpoint";
 /// Layout version of the file (bump it when a state type changes).
-const FORMAT: u32 = 1;
+/// 2: the impact of a `Kinetic` series is an event of the log (`events`), not its own state.
+const FORMAT: u32 = 2;
 
 /// A checkpoint file's content.
 #[derive(Serialize, Deserialize, Debug)]
@@ -65,7 +66,7 @@ impl Checkpoint {
             return Err(not_ours());
         }
         if head.1 != FORMAT {
-            return Err(format!("{} is a checkpoint of format {}, this flexdem reads format {FORMAT}: restart it with the flexdem that wrote it", path.display(), head.1));
+            return Err(format!("{} is a checkpoint of format {}, this flexdem reads format {FORMAT}: run the scene that wrote it again, or continue it with the flexdem that wrote it", path.display(), head.1));
         }
         postcard::from_bytes(&bytes).map_err(|e| format!("the checkpoint {} is damaged ({e}): it was cut short or changed", path.display()))
     }

@@ -199,6 +199,15 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>, fro
     if let Some(line) = sim.world.get_resource::<flexdem::wall::WallPenetration>().and_then(|p| p.summary()) {
         println!("{line}");
     }
+    if let Some(log) = sim.world.get_resource::<flexdem::diagnostics::events::EventLog>() {
+        for (event, happened) in log.list() {
+            let what = flexdem::diagnostics::events::describe(event);
+            match happened {
+                Some(h) => println!("{what}: t = {} s (step {}), {}", seconds(h.time, clock.time), h.step, h.cause),
+                None => println!("{what}: did not happen"),
+            }
+        }
+    }
     ExitCode::SUCCESS
 }
 

@@ -39,7 +39,8 @@ pub enum OutputSpec {
     /// Per-particle state at chosen times, for ParaView and Python (`src/dump`): in `dir`,
     /// per frame `particles_<step>.vtp` (VTK point data) and `particles_<step>.csv`, the
     /// walls as `walls.vtp` (per frame if a wall moves), and `particles.pvd`, the collection
-    /// ParaView opens with the frames' times. Frames every `interval` s from t = 0 and at `times`.
+    /// ParaView opens with the frames' times. Frames every `interval` s from t = 0, at `times`
+    /// and at the step of each of `events` (e.g. `[Impact(group: "debris", on: ["wall"])]`).
     Particles {
         /// Folder inside the run folder (default `dump`).
         #[serde(default = "dump_dir")]
@@ -50,6 +51,9 @@ pub enum OutputSpec {
         /// Frames at these times too, s (each at the nearest step).
         #[serde(default, deserialize_with = "non_negative_list")]
         times: Vec<f64>,
+        /// Frames at the step these events happen too.
+        #[serde(default)]
+        events: Vec<EventSpec>,
     },
     /// Per-bond state at chosen times (`src/dump`): in `dir`, per frame `bonds_<step>.vtp`
     /// (VTK lines between the particle centres, cell data) and `bonds_<step>.csv`, and
@@ -64,6 +68,9 @@ pub enum OutputSpec {
         /// Frames at these times too, s (each at the nearest step).
         #[serde(default, deserialize_with = "non_negative_list")]
         times: Vec<f64>,
+        /// Frames at the step these events happen too.
+        #[serde(default)]
+        events: Vec<EventSpec>,
     },
     /// Checkpoints: the whole run state in `dir/step_<step>.checkpoint`, every `interval` s,
     /// at `times` and at the run's last step (its end, `--until`, a Ctrl-C); `flexdem run
@@ -98,13 +105,31 @@ pub enum OutputSpec {
     },
 }
 
+/// An instant a run detects at the step it happens (not at a sample); each happens once.
+/// `flexdem run` lists them at its end and in `events.csv` of the run folder.
+#[derive(Clone, Debug, Deserialize, serde::Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub enum EventSpec {
+    /// The first contact between a particle of `group` and the structure `on` (groups or
+    /// walls): the step whose forces first include it.
+    Impact {
+        /// Group name.
+        group: String,
+        /// Groups and walls of the structure.
+        on: Vec<String>,
+    },
+    /// The first bond that breaks.
+    FirstBreak,
+}
+
 /// A diagnostic of the `Csv` output's `series` list. Groups are generator names; a
 /// structure (`impact`, `on`) is a list of group or wall names.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub enum SeriesSpec {
-    /// Kinetic energy of a group (translational, rotational) and W_k = E / E_tol, E_tol at
-    /// the first contact with `impact` (at the first sample if `impact` is empty).
+    /// Kinetic energy of a group (translational, rotational) and W_k = E / E_tol, E_tol the
+    /// energy at the end of the step before the first contact with `impact` (its `Impact`
+    /// event; the energy at the first sample if `impact` is empty).
     Kinetic {
         /// Group name.
         group: String,

@@ -2,7 +2,9 @@
 //! group's kinetic energy at the start of impact (paper §4.3).
 
 use crate::world::energy::kinetic_energy;
-use super::{for_each_target_contact, Column, Diagnostic, Targets};
+use super::config::EventSpec;
+use super::events::EventLog;
+use super::{Column, Diagnostic};
 use crate::world::series::{decode_state, encode_state};
 use crate::world::components::*;
 use crate::world::time::Clock;
@@ -10,22 +12,25 @@ use bevy_ecs::prelude::*;
 
 /// E_t (translational), E_r (rotational), W_k and the impact time of one group.
 ///
-/// Impact starts at the first sample that sees a contact between the group and a target;
-/// E_tol is the energy (translational + rotational) at the sample before it, the last state
-/// untouched by the structure, so the sampling interval bounds the error. Without targets,
+/// Impact starts at the step of the group's first contact with a target (the `Impact`
+/// event, detected every step); E_tol is the energy (translational + rotational) at the
+/// end of the step before, the last state untouched by the structure. Without targets,
 /// E_tol is the energy at the first sample. W_k and the impact time are NaN before impact.
 pub struct GroupKinetic {
     name: String,
     group: u16,
-    targets: Targets,
-    previous: Option<f64>,
+    /// The impact event, if there are targets.
+    impact_event: Option<EventSpec>,
+    /// Time and E_tol once impact has started.
     impact: Option<(f64, f64)>,
 }
 
 impl GroupKinetic {
-    /// The diagnostic of group `group` (named `name`) against the given targets.
-    pub fn new(name: &str, group: u16, targets: Targets) -> Self {
-        Self { name: name.to_owned(), group, targets, previous: None, impact: None }
+    /// The diagnostic of group `group` (named `name`) against the structure `impact`
+    /// (group or wall names; none: from the first sample).
+    pub fn new(name: &str, group: u16, impact: &[String]) -> Self {
+        let impact_event = (!impact.is_empty()).then(|| EventSpec::Impact { group: name.to_owned(), on: impact.to_vec() });
+        Self { name: name.to_owned(), group, impact_event, impact: None }
     }
 }
 
@@ -50,18 +55,11 @@ impl Diagnostic for GroupKinetic {
         let (trans, rot) = group_kinetic_energy(world, self.group);
         let total = trans + rot;
         if self.impact.is_none() {
-            let started = if self.targets.groups.iter().chain(&self.targets.walls).any(|t| *t) {
-                let mut touching = false;
-                for_each_target_contact(world, self.group, &self.targets, |_, _| touching = true);
-                touching
-            } else {
-                true
+            self.impact = match &self.impact_event {
+                Some(event) => world.get_resource::<EventLog>().and_then(|log| log.happened(event)).map(|h| (h.time, h.energy_before)),
+                None => Some((world.resource::<Clock>().time, total)),
             };
-            if started {
-                self.impact = Some((world.resource::<Clock>().time, self.previous.unwrap_or(total)));
-            }
         }
-        self.previous = Some(total);
         let (w_k, time) = match self.impact {
             Some((time, e_tol)) if e_tol > 0.0 => (total / e_tol, time),
             Some((time, _)) => (f64::NAN, time),
@@ -71,11 +69,11 @@ impl Diagnostic for GroupKinetic {
     }
 
     fn save_state(&self) -> Vec<u8> {
-        encode_state(&(self.previous, self.impact))
+        encode_state(&self.impact)
     }
 
     fn restore_state(&mut self, state: &[u8]) -> Result<(), String> {
-        (self.previous, self.impact) = decode_state(&self.name, state)?;
+        self.impact = decode_state(&self.name, state)?;
         Ok(())
     }
 }

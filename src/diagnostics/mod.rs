@@ -10,6 +10,7 @@ pub mod config;
 pub mod kinetic;
 pub mod approach;
 pub mod dead_zone;
+pub mod events;
 pub mod front;
 pub mod ledger;
 pub mod means;
@@ -169,9 +170,31 @@ pub fn by_id<C: Component + Clone>(world: &mut World) -> Vec<C> {
     rows.into_iter().map(|r| r.1).collect()
 }
 
-/// Calls `visit(force on the target, contact point)` for every touching contact between
-/// a particle of `group` and a target particle or wall, in a fixed order.
-pub fn for_each_target_contact(world: &mut World, group: u16, targets: &Targets, mut visit: impl FnMut(DVec3, DVec3)) {
+/// What a group's particle touches on a structure.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Touched {
+    /// A particle of a target group (its id).
+    Particle(u32),
+    /// A target wall (its index).
+    Wall(u16),
+}
+
+/// One touching contact between a particle of a group and a structure.
+#[derive(Clone, Copy, Debug)]
+pub struct TargetContact {
+    /// Id of the group's particle.
+    pub particle: u32,
+    /// What it touches.
+    pub touched: Touched,
+    /// Force on the target, N.
+    pub force: DVec3,
+    /// Contact point, m.
+    pub point: DVec3,
+}
+
+/// Calls `visit` for every touching contact between a particle of `group` and a target
+/// particle or wall, in a fixed order (pairs in list order, then walls by particle).
+pub fn for_each_target_contact(world: &mut World, group: u16, targets: &Targets, mut visit: impl FnMut(&TargetContact)) {
     // Group, centre and radius by id, in one pass (a time mean runs this every step).
     let mut q = world.query_filtered::<(&ParticleId, &GroupIndex, &Position, &Radius), With<Particle>>();
     let n = q.iter(world).len();
@@ -186,17 +209,22 @@ pub fn for_each_target_contact(world: &mut World, group: u16, targets: &Targets,
                 continue;
             }
             let (i, j) = (i as usize, j as usize);
-            let sign = if groups[i] == group && targets.groups[groups[j] as usize] {
-                -1.0
+            let (sign, particle, other) = if groups[i] == group && targets.groups[groups[j] as usize] {
+                (-1.0, i, j)
             } else if groups[j] == group && targets.groups[groups[i] as usize] {
-                1.0
+                (1.0, j, i)
             } else {
                 continue;
             };
             // The contact point, R − δ/2 from i's centre towards j.
             let d = x[j] - x[i];
             let dist = d.length();
-            visit(sign * contacts.output[k].force, x[i] + (r[i] - 0.5 * (r[i] + r[j] - dist)) * d / dist);
+            visit(&TargetContact {
+                particle: particle as u32,
+                touched: Touched::Particle(other as u32),
+                force: sign * contacts.output[k].force,
+                point: x[i] + (r[i] - 0.5 * (r[i] + r[j] - dist)) * d / dist,
+            });
         }
     }
     if let Some(walls) = world.get_resource::<WallContacts>() {
@@ -205,9 +233,10 @@ pub fn for_each_target_contact(world: &mut World, group: u16, targets: &Targets,
                 continue;
             }
             for k in walls.start[p] as usize..walls.start[p + 1] as usize {
-                if walls.normal[k] != 0.0 && targets.walls[walls.keys[k].0 as usize] {
+                let wall = walls.keys[k].0;
+                if walls.normal[k] != 0.0 && targets.walls[wall as usize] {
                     let (n, delta) = walls.geometry[k];
-                    visit(-walls.force[k], x[p] + (r[p] - 0.5 * delta) * n);
+                    visit(&TargetContact { particle: p as u32, touched: Touched::Wall(wall), force: -walls.force[k], point: x[p] + (r[p] - 0.5 * delta) * n });
                 }
             }
         }
@@ -224,7 +253,7 @@ pub fn group_index(index: &Index, name: &str) -> Result<u16, String> {
 fn build_diagnostic(spec: &SeriesSpec, index: &Index, terms: &EnergyTerms) -> Result<Box<dyn Diagnostic>, String> {
     Ok(match spec {
         SeriesSpec::Kinetic { group, impact } => {
-            Box::new(kinetic::GroupKinetic::new(group, group_index(index, group)?, Targets::new(index, impact)?))
+            Box::new(kinetic::GroupKinetic::new(group, group_index(index, group)?, impact))
         }
         SeriesSpec::DeadZone { group, min, max, rest_speed } => {
             Box::new(dead_zone::DeadZone { name: group.clone(), group: group_index(index, group)?, min: *min, max: *max, rest_speed: *rest_speed })

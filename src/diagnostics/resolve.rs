@@ -1,7 +1,7 @@
 //! Checking the `outputs` section against the scene: every group or wall a diagnostic names
 //! exists, directions are not zero, plots have series to draw.
 
-use super::config::{OutputSpec, SeriesSpec};
+use super::config::{EventSpec, OutputSpec, SeriesSpec};
 use crate::world::error::ScenarioError;
 use crate::world::locate::{At, Source};
 use glam::DVec3;
@@ -28,6 +28,18 @@ pub fn check_output_names(outputs: &[OutputSpec], groups: &[String], walls: &[St
     };
     let mut has_csv = false;
     for (o, output) in outputs.iter().enumerate() {
+        if let OutputSpec::Particles { events, .. } | OutputSpec::Bonds { events, .. } = output {
+            for (e, event) in events.iter().enumerate() {
+                if let EventSpec::Impact { group: g, on } = event {
+                    let field = |f: &'static str| [At::Field("outputs"), At::Item(o), At::Field("events"), At::Item(e), At::Field(f)];
+                    group(g, &field("group"))?;
+                    if on.is_empty() {
+                        return Err(src.error_in(&field("on"), "an Impact event needs the structure it hits").with_hint("name its groups or walls: on: [\"wall\"]"));
+                    }
+                    on.iter().try_for_each(|n| structure(n, &field("on")))?;
+                }
+            }
+        }
         let OutputSpec::Csv { span, series, .. } = output else { continue };
         has_csv = true;
         if let Some((a, b)) = span {

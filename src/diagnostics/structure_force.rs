@@ -43,10 +43,10 @@ impl Diagnostic for StructureForce {
         let (e1, e2) = self.normal.any_orthonormal_pair();
         let cell = self.area_cell.unwrap_or(1.0);
         let (mut total, mut count, mut cells) = (DVec3::ZERO, 0usize, FxHashSet::default());
-        for_each_target_contact(world, self.group, &self.targets, |force, point| {
-            total += force;
+        for_each_target_contact(world, self.group, &self.targets, |c| {
+            total += c.force;
             count += 1;
-            cells.insert(((point.dot(e1) / cell).floor() as i64, (point.dot(e2) / cell).floor() as i64));
+            cells.insert(((c.point.dot(e1) / cell).floor() as i64, (c.point.dot(e2) / cell).floor() as i64));
         });
         let mut v = vec![total.length(), total.dot(self.normal), count as f64];
         if self.area_cell.is_some() {

@@ -11,6 +11,9 @@
 //!   or `.npz`: it needs no new dependency, Python's standard library reads it, and numbers
 //!   are written in their shortest exact form, so a value read back equals the state to the bit.
 //!
+//! Frames come every `interval`, at listed `times` and at the step of listed events (the
+//! first impact on a structure, the first bond break; `crate::diagnostics::events`).
+//!
 //! Files are named by step (`particles_000012000.vtp`), so that they sort in time order.
 //! A frame is written in the Record stage, after the step's diagnostics: velocities are
 //! the end-of-step ones, forces and torques the step's totals without gravity (zero at t = 0).
@@ -26,7 +29,8 @@ pub use crate::world::frames::FrameSteps;
 pub use particles::ParticleRecord;
 
 use crate::bond::BondTypes;
-use crate::diagnostics::config::OutputSpec;
+use crate::diagnostics::config::{EventSpec, OutputSpec};
+use crate::diagnostics::events::{describe, EventLog};
 use crate::output::WriteFailure;
 use crate::plugin::{BuildCtx, Plugin};
 use crate::schedule::OutputSystems;
@@ -66,6 +70,7 @@ struct DumpSpec {
     dir: PathBuf,
     interval: Option<f64>,
     times: Vec<f64>,
+    events: Vec<EventSpec>,
 }
 
 /// The dumps a scene writes; on when the outputs have a `Particles` or `Bonds` output.
@@ -79,16 +84,21 @@ impl DumpPlugin {
     pub fn resolve(outputs: &[OutputSpec], duration: f64, has_bonds: bool, src: &Source) -> Result<Option<Self>, ScenarioError> {
         let mut dumps = Vec::new();
         for (o, output) in outputs.iter().enumerate() {
-            let (kind, dir, interval, times) = match output {
-                OutputSpec::Particles { dir, interval, times } => (DumpKind::Particles, dir, interval, times),
-                OutputSpec::Bonds { dir, interval, times } => (DumpKind::Bonds, dir, interval, times),
+            let (kind, dir, interval, times, events) = match output {
+                OutputSpec::Particles { dir, interval, times, events } => (DumpKind::Particles, dir, interval, times, events),
+                OutputSpec::Bonds { dir, interval, times, events } => (DumpKind::Bonds, dir, interval, times, events),
                 _ => continue,
             };
             let at = [At::Field("outputs"), At::Item(o)];
-            if interval.is_none() && times.is_empty() {
+            if interval.is_none() && times.is_empty() && events.is_empty() {
                 return Err(src
-                    .error_in(&at, format!("a {} dump without `interval` or `times` writes no frame", kind.stem()))
-                    .with_hint("add interval: 0.1 (a frame every 0.1 s) or times: [1.0, 2.0]"));
+                    .error_in(&at, format!("a {} dump without `interval`, `times` or `events` writes no frame", kind.stem()))
+                    .with_hint("add interval: 0.1 (a frame every 0.1 s), times: [1.0, 2.0] or events: [FirstBreak]"));
+            }
+            if let Some(k) = events.iter().position(|e| *e == EventSpec::FirstBreak).filter(|_| !has_bonds) {
+                return Err(src
+                    .error_in(&[At::Field("outputs"), At::Item(o), At::Field("events"), At::Item(k)], "a dump on the first bond break, but the scene has no bonds")
+                    .with_hint("remove FirstBreak, or dump on an Impact"));
             }
             if let Some(k) = times.iter().position(|t| *t > duration) {
                 return Err(src
@@ -98,7 +108,7 @@ impl DumpPlugin {
             if kind == DumpKind::Bonds && !has_bonds {
                 return Err(src.error_in(&at, "a Bonds dump, but the scene has no bonds").with_hint("remove it, or dump Particles"));
             }
-            dumps.push(DumpSpec { kind, dir: PathBuf::from(dir), interval: *interval, times: times.clone() });
+            dumps.push(DumpSpec { kind, dir: PathBuf::from(dir), interval: *interval, times: times.clone(), events: events.clone() });
         }
         Ok((!dumps.is_empty()).then_some(DumpPlugin { dumps }))
     }
@@ -109,6 +119,8 @@ struct OpenDump {
     kind: DumpKind,
     dir: PathBuf,
     frames: FrameSteps,
+    /// Events that write a frame at their step.
+    events: Vec<EventSpec>,
     /// Step of the last frame written (the end-of-run sampling pass repeats the last step).
     last: Option<u64>,
     collection: Collection,
@@ -135,7 +147,8 @@ pub fn write_dumps(world: &mut World) {
     let mut particles: Option<Vec<ParticleRecord>> = None;
     for k in 0..dumps.open.len() {
         let d = &dumps.open[k];
-        if !d.frames.due(clock.step) || d.last == Some(clock.step) {
+        let on_event = world.get_resource::<EventLog>().is_some_and(|log| d.events.iter().any(|e| log.happened_at(e, clock.step)));
+        if !(d.frames.due(clock.step) || on_event) || d.last == Some(clock.step) {
             continue;
         }
         dumps.open[k].last = Some(clock.step);
@@ -230,6 +243,9 @@ impl Plugin for DumpPlugin {
             if !d.times.is_empty() {
                 when.push(format!("at {} s", d.times.iter().map(|t| t.to_string()).collect::<Vec<_>>().join(", ")));
             }
+            if !d.events.is_empty() {
+                when.push(format!("at the {}", d.events.iter().map(describe).collect::<Vec<_>>().join(", the ")));
+            }
             format!("{} to {}/ {}", d.kind.stem(), d.dir.display(), when.join(" and "))
         };
         self.dumps.iter().map(each).collect::<Vec<_>>().join("; ")
@@ -242,6 +258,7 @@ impl Plugin for DumpPlugin {
                 kind: d.kind,
                 dir: ctx.out_dir.join(&d.dir),
                 frames: FrameSteps::new(d.interval, &d.times, ctx.dt),
+                events: d.events.clone(),
                 last: None,
                 collection: Collection::default(),
                 frames_written: 0,

@@ -87,6 +87,7 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
     plugins.add_some(LoadPlugin::resolve(loads));
     plugins.add_some(DampingPlugin::resolve(s.solver.damping));
     plugins.add_some(dissipators);
+    plugins.add_some(crate::diagnostics::events::EventsPlugin::resolve(&s.outputs));
     plugins.add_some(diagnostics);
     #[cfg(feature = "record")]
     plugins.add_some(crate::record::RecordPlugin::resolve(&s.outputs));

@@ -106,3 +106,19 @@ pub fn flexdem(args: &[&str]) -> (i32, String) {
     assert!(!stderr.contains("panicked"), "{args:?} panicked:\n{stderr}");
     (out.status.code().unwrap_or(-1), stderr)
 }
+
+/// A bond pulled apart at 0.01 m/s (one end fixed, the other driven): it breaks in tension
+/// when S_n v t reaches σ_c, at t = σ_c / (S_n v) = 0.01 s.
+pub fn pull_scene(duration: f64, outputs: &str) -> String {
+    format!(
+        "(name: \"pull\", solver: (dt: Fixed(1e-5), duration: {duration}),
+        materials: [(name: \"a\", density: 2500, shear_modulus: 1e8, poisson: 0.25),
+                    (name: \"b\", density: 2500, shear_modulus: 1e8, poisson: 0.25)],
+        interactions: [(between: (\"a\", \"b\"), friction: 0.3, restitution: 0.5)],
+        bond_types: [(name: \"weak\", s_n: 1e10, s_t: 1e10, sigma_c: 1e6, tau_c: 1e9, radius: Scale(0.5))],
+        auto_bonds: [(between: (\"a\", \"b\"), contact_radius: 0.012, bond: \"weak\")],
+        generators: [(material: \"a\", motion: Fixed, layout: List([(position: (0, 0, 0), radius: 0.01)])),
+                     (material: \"b\", motion: Driven, velocity: (0.01, 0, 0), layout: List([(position: (0.02, 0, 0), radius: 0.01)]))],
+        outputs: [{outputs}])"
+    )
+}
