@@ -164,4 +164,19 @@ fn a_continued_recording_opens_on_the_state_it_continues_from() {
     let ns = (restart * 1e9).round() as i64;
     assert!((earliest_frame - ns).abs() <= 1, "first frame at {earliest_frame} ns, the checkpoint at {ns} ns");
     assert_eq!(earliest_any, earliest_frame, "nothing before the state it continues from");
+    // Both files are one recording to the viewer: the continued part has the first's id.
+    let ids = |bytes: &[u8]| {
+        let mut ids: Vec<String> = DecoderApp::decode_eager(std::io::BufReader::new(bytes))
+            .unwrap()
+            .filter_map(|msg| match msg.unwrap() {
+                LogMsg::ArrowMsg(store, _) if store.is_recording() => Some(store.recording_id().to_string()),
+                _ => None,
+            })
+            .collect();
+        ids.dedup();
+        ids
+    };
+    let first_ids = ids(&std::fs::read(out.join("run.rrd")).unwrap());
+    assert_eq!(first_ids.len(), 1, "{first_ids:?}");
+    assert_eq!(ids(&bytes), first_ids, "the continued recording's id");
 }

@@ -34,14 +34,15 @@ fn same_file(a: &str, b: &str, file: &str) {
 }
 
 /// The two runs' last checkpoints hold the same state, piece by piece (but the dump
-/// collection, which lists only the frames in each run's own folder).
+/// collection, which lists only the frames in each run's own folder, and the recording's
+/// id, each run's own).
 fn assert_same_end(a: &str, b: &str) {
     let read = |run: &str| flexdem::checkpoint::Checkpoint::read(&checkpoint_of(run)).unwrap();
     let (x, y) = (read(a), read(b));
     assert_eq!((x.step, x.time.to_bits()), (y.step, y.time.to_bits()));
     let names: Vec<&String> = x.sections.iter().map(|s| &s.0).collect();
     assert_eq!(names, y.sections.iter().map(|s| &s.0).collect::<Vec<_>>());
-    for (p, q) in x.sections.iter().zip(&y.sections).filter(|(p, _)| p.0 != "dump.collections") {
+    for (p, q) in x.sections.iter().zip(&y.sections).filter(|(p, _)| !["dump.collections", "record.recording_id?"].contains(&p.0.as_str())) {
         assert!(p.1 == q.1, "the final states differ in {}", p.0);
     }
 }
@@ -130,6 +131,14 @@ fn a_restart_with_other_state_shaping_settings_is_refused_naming_each_difference
     let series = edited(&dir, "series.ron", "            Mesh(group: \"mesh\"),\n", "");
     let stderr = refused(&series);
     assert!(stderr.contains("outputs: Csv: the series differ"), "{stderr}");
+    // Without its recording, or with one the checkpoint's run did not have: outputs may change.
+    let no_recording = edited(&dir, "no_recording.ron", "        Rrd(file: \"run.rrd\", interval: 0.05),\n", "");
+    let (code, stderr) = flexdem(&["run", &no_recording, "--out", &out(&dir, "no_recording"), "--until", "0.25", "--restart", checkpoint.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let plain = out(&dir, "plain");
+    run(&["run", &no_recording, "--out", &plain, "--until", "0.2"]);
+    let (code, stderr) = flexdem(&["run", SCENARIO, "--out", &out(&dir, "recording_added"), "--until", "0.25", "--restart", checkpoint_of(&plain).to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
     // Up to a time the checkpoint has passed: nothing would run, yet it would say "done".
     let (code, stderr) = flexdem(&["run", SCENARIO, "--out", &out(&dir, "refused"), "--until", "0.1", "--restart", checkpoint.to_str().unwrap()]);
     assert!(code == 2 && stderr.contains("nothing is left to run"), "{stderr}");

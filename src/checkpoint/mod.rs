@@ -7,8 +7,8 @@
 //! A restart builds the scene from its own scenario, which must match the checkpoint's
 //! except where [`crate::scenario::restart`] allows (duration, outputs, generators that have
 //! not started), then puts the state back. The series CSV and the broken-bond log of a
-//! restarted run hold the whole run from t = 0; its recording (a file of its own) holds the
-//! frames after the restart. A scene's `start_from` takes only the bodies' state, at t = 0.
+//! restarted run hold the whole run from t = 0; its recording (a file of its own, under the
+//! first part's recording id) holds the frames after the restart. A scene's `start_from` takes only the bodies' state, at t = 0.
 
 pub mod particles;
 
@@ -19,7 +19,8 @@ use std::path::{Path, PathBuf};
 /// First field of every checkpoint file.
 const MAGIC: &str = "flexdem checkpoint";
 /// Layout version of the file (bump it when a state type changes).
-/// 2: the impact of a `Kinetic` series is an event of the log (`events`), not its own state.
+/// 2: the impact of a `Kinetic` series is an event of the log (`events`), not its own
+/// state; optional sections (an output's, named with a trailing `?`: the recording's id).
 const FORMAT: u32 = 2;
 
 /// A checkpoint file's content.

@@ -29,6 +29,7 @@ use crate::diagnostics::config::OutputSpec;
 use std::path::PathBuf;
 use crate::schedule::{OutputSystems, SamplingOnly};
 use crate::world::time::Clock;
+use crate::world::run_state::RunState;
 use crate::wall::{Wall, WallOffset};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -49,6 +50,44 @@ pub struct Recorder {
     max_tension: Option<f64>,
     /// The series and the duration the layout was made for.
     layout: (Vec<crate::diagnostics::Column>, f64),
+    /// The recording id: a continued run's recording has its first part's, so that the
+    /// viewer shows the two files as one recording.
+    id: String,
+    /// Group names, the particles' classes.
+    groups: Vec<String>,
+}
+
+/// A recording in memory (`id`: a new one if none), with what never changes: the axes,
+/// the groups' classes and the walls that stand still.
+fn new_stream(id: Option<&str>, groups: &[String], world: &mut World, plane_square: (DVec3, f64)) -> Result<(rerun::RecordingStream, String), String> {
+    let mut builder = rerun::RecordingStreamBuilder::new("flexdem");
+    if let Some(id) = id {
+        builder = builder.recording_id(id);
+    }
+    let rec = builder.buffered().map_err(|e| format!("cannot start the recording: {e}"))?;
+    let id = rec.store_info().map(|i| i.recording_id().to_string()).ok_or("the recording has no id")?;
+    rec.set_log_time_enabled(false);
+    rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP()).map_err(|e| e.to_string())?;
+    // Group names on hover, their colours for a view that colours by class.
+    let classes: Vec<rerun::datatypes::ClassDescription> = groups.iter().enumerate().map(|(k, name)| (k as u16, name.as_str(), colors::group(k)).into()).collect();
+    rec.log_static("world/particles", &rerun::AnnotationContext::new(classes)).map_err(|e| e.to_string())?;
+    log_walls(&rec, world, plane_square, false).map_err(|e| format!("cannot record the walls: {e}"))?;
+    Ok((rec, id))
+}
+
+/// A continued run records under its first part's id (a fresh stream, its static parts again).
+fn restore_id(world: &mut World, id: String) -> Result<(), String> {
+    if id.is_empty() || !world.contains_resource::<Recorder>() {
+        return Ok(());
+    }
+    let (groups, plane_square) = {
+        let r = world.resource::<Recorder>();
+        (r.groups.clone(), r.plane_square)
+    };
+    let (rec, id) = new_stream(Some(&id), &groups, world, plane_square)?;
+    let mut recorder = world.resource_mut::<Recorder>();
+    (recorder.rec, recorder.id) = (rec, id);
+    Ok(())
 }
 
 fn to_f32(v: DVec3) -> [f32; 3] {
@@ -211,10 +250,11 @@ impl Plugin for RecordPlugin {
     }
     fn build(&self, ctx: &BuildCtx, world: &mut World, schedule: &mut Schedule) -> Result<(), String> {
         let (interval, max_speed, max_tension) = (self.interval, self.max_speed, self.max_tension);
-        // In memory until the file is opened: `flexdem check` builds it too.
-        let rec = rerun::RecordingStreamBuilder::new("flexdem").buffered().map_err(|e| format!("cannot start the recording: {e}"))?;
-        rec.set_log_time_enabled(false);
-        rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP()).map_err(|e| e.to_string())?;
+        // In memory until the file is opened: `flexdem check` builds it too. The wall plugin,
+        // built before this one, has spawned the walls.
+        let plane_square = ctx.index.particles.plane_square();
+        let groups = ctx.index.groups.clone();
+        let (rec, id) = new_stream(None, &groups, world, plane_square)?;
         // The series are known once the diagnostics plugin (built before this one) has run.
         let columns = match world.get_resource::<SeriesTable>() {
             Some(t) => t.columns[1..].to_vec(),
@@ -224,28 +264,25 @@ impl Plugin for RecordPlugin {
         };
         let duration = ctx.steps as f64 * ctx.dt;
         layout::send_layout(&rec, &columns, duration, 0.0).map_err(|e| format!("cannot write the viewer layout: {e}"))?;
-        let plane_square = ctx.index.particles.plane_square();
-        let dt = ctx.dt;
-        let interval_steps = ((interval / dt).round() as u64).max(1);
-        // Group names on hover, their colours for a view that colours by class.
-        let classes: Vec<rerun::datatypes::ClassDescription> =
-            ctx.index.groups.iter().enumerate().map(|(k, name)| (k as u16, name.as_str(), colors::group(k)).into()).collect();
-        rec.log_static("world/particles", &rerun::AnnotationContext::new(classes)).map_err(|e| e.to_string())?;
-        // The wall plugin, built before this one, has spawned the walls.
-        log_walls(&rec, world, plane_square, false).map_err(|e| format!("cannot record the walls: {e}"))?;
+        let interval_steps = ((interval / ctx.dt).round() as u64).max(1);
         let path = ctx.out_dir.join(&self.path);
-        world.insert_resource(Recorder { rec, path, opened: false, interval_steps, last_frame: None, plane_square, max_speed, max_tension, layout: (columns, duration) });
+        world.insert_resource(Recorder { rec, path, opened: false, interval_steps, last_frame: None, plane_square, max_speed, max_tension, layout: (columns, duration), id, groups });
         // Until the recording is closed (finish_outputs takes it).
         let open = resource_exists::<Recorder>;
         schedule.add_systems((record_frame, record_series).chain().run_if(open).in_set(OutputSystems::Recording));
         Ok(())
     }
 
+    fn run_state(&self, state: &mut RunState) {
+        // (After the recording is closed there is no id to save.)
+        state.custom::<String>("record.recording_id", |world| world.get_resource::<Recorder>().map(|r| r.id.clone()).unwrap_or_default(), restore_id).optional();
+    }
+
     fn open_outputs(&self, world: &mut World) -> Result<(), String> {
         let step = world.resource::<Clock>().step;
         let mut recorder = world.resource_mut::<Recorder>();
-        // A continued run's recording is its own file, named after the step it starts at:
-        // the first run's, if it is in the same folder, stays as it was.
+        // A continued run's recording is its own file, named after the step it starts at (the
+        // first run's, if it is in the same folder, stays as it was), with the first's id.
         if step > 0 {
             let stem = recorder.path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
             recorder.path = recorder.path.with_file_name(format!("{stem}.from_step_{step:09}.rrd"));

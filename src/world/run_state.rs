@@ -21,6 +21,8 @@ struct Entry {
     initial: bool,
     /// How such a scene takes it, if not as a continued run does.
     restore_initial: Option<RestoreFn>,
+    /// An output's state, which a continued run may add or drop ([`Declared::optional`]).
+    optional: bool,
     save: SaveFn,
     restore: RestoreFn,
 }
@@ -48,7 +50,17 @@ impl Declared<'_> {
     pub fn initial_state(self) {
         self.0.initial = true;
     }
+
+    /// The piece belongs to an output that a continued run may add or drop: restored when
+    /// the checkpoint and the scene both have it, else left as the build made it.
+    pub fn optional(self) {
+        self.0.optional = true;
+    }
 }
+
+/// How an optional piece is named in a checkpoint, so that a scene without it knows it may
+/// pass it over.
+const OPTIONAL_MARK: &str = "?";
 
 fn encode<S: Serialize>(name: &str, value: &S) -> Result<Vec<u8>, String> {
     postcard::to_stdvec(value).map_err(|e| format!("cannot encode the state {name}: {e}"))
@@ -76,6 +88,7 @@ impl RunState {
             present: |world| world.contains_resource::<R>(),
             initial: false,
             restore_initial: None,
+            optional: false,
             save: Box::new(move |world| encode(name, world.get_resource::<R>().ok_or_else(|| missing(name))?)),
             restore: Box::new(move |world, bytes| {
                 let mut saved = decode::<R>(name, bytes)?;
@@ -99,6 +112,7 @@ impl RunState {
             present: |world| world.contains_resource::<R>(),
             initial: false,
             restore_initial: None,
+            optional: false,
             save: Box::new(move |world| encode(name, &get(world.get_resource::<R>().ok_or_else(|| missing(name))?))),
             restore: Box::new(move |world, bytes| {
                 let value = decode::<S>(name, bytes)?;
@@ -115,6 +129,7 @@ impl RunState {
             present: always,
             initial: false,
             restore_initial: None,
+            optional: false,
             save: Box::new(move |world| encode(name, &save(world))),
             restore: Box::new(move |world, bytes| restore(world, decode::<S>(name, bytes)?)),
         })
@@ -147,7 +162,8 @@ impl RunState {
     /// Every piece this scene has, encoded.
     pub fn save(&self, world: &mut World) -> Result<Vec<(String, Vec<u8>)>, String> {
         let entries: Vec<&Entry> = self.0.iter().filter(|e| (e.present)(world)).collect();
-        entries.into_iter().map(|e| Ok((e.name.to_owned(), (e.save)(world)?))).collect()
+        let name = |e: &Entry| if e.optional { format!("{}{OPTIONAL_MARK}", e.name) } else { e.name.to_owned() };
+        entries.into_iter().map(|e| Ok((name(e), (e.save)(world)?))).collect()
     }
 
     /// Puts the bodies' state back into a scene that starts from it at t = 0: the pieces
@@ -167,9 +183,9 @@ impl RunState {
     /// Puts every piece back. The checkpoint must hold exactly the pieces this scene has:
     /// an error names those missing and those extra (the scenes differ in a plugin).
     pub fn restore(&self, world: &mut World, sections: &[(String, Vec<u8>)]) -> Result<(), String> {
-        let names: Vec<&str> = self.present(world).map(|e| e.name).collect();
+        let names: Vec<&str> = self.present(world).filter(|e| !e.optional).map(|e| e.name).collect();
         let missing: Vec<&str> = names.iter().copied().filter(|n| !sections.iter().any(|s| s.0 == *n)).collect();
-        let extra: Vec<&str> = sections.iter().map(|s| s.0.as_str()).filter(|n| !names.contains(n)).collect();
+        let extra: Vec<&str> = sections.iter().map(|s| s.0.as_str()).filter(|n| !n.ends_with(OPTIONAL_MARK) && !names.contains(n)).collect();
         if !missing.is_empty() || !extra.is_empty() {
             let mut why = Vec::new();
             if !missing.is_empty() {
@@ -181,8 +197,16 @@ impl RunState {
             return Err(format!("the checkpoint was written by a scene with other plugins: {}", why.join("; ")));
         }
         for (name, bytes) in sections {
-            let entry = self.0.iter().find(|e| e.name == name).expect("checked above");
-            (entry.restore)(world, bytes)?;
+            let (name, optional) = match name.strip_suffix(OPTIONAL_MARK) {
+                Some(n) => (n, true),
+                None => (name.as_str(), false),
+            };
+            let entry = self.0.iter().find(|e| e.name == name && e.optional == optional && (e.present)(world));
+            match entry {
+                Some(entry) => (entry.restore)(world, bytes)?,
+                None if optional => {}
+                None => unreachable!("checked above"),
+            }
         }
         Ok(())
     }
