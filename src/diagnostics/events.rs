@@ -11,7 +11,8 @@
 
 use super::config::{EventSpec, OutputSpec, SeriesSpec};
 use super::kinetic::group_kinetic_energy;
-use super::{for_each_target_contact, group_index, TargetContact, Targets, Touched};
+use super::{by_id, for_each_touching, group_index, Targets, Touching};
+use crate::world::components::{GroupIndex, Particle};
 use crate::bond::BrokenBonds;
 use crate::plugin::{BuildCtx, Plugin};
 use crate::schedule::{DiagnosticsSystems, SamplingOnly};
@@ -56,6 +57,8 @@ struct Watch {
 #[derive(Resource)]
 pub struct EventLog {
     watches: Vec<Watch>,
+    /// Every particle's group by id (refreshed when particles enter).
+    groups: Vec<u16>,
     walls: Vec<String>,
     /// `events.csv` of the run folder.
     file: PathBuf,
@@ -81,10 +84,10 @@ impl EventLog {
         self.watches.iter().any(|w| w.happened.is_none())
     }
 
-    fn touched(&self, c: &TargetContact) -> String {
-        match c.touched {
-            Touched::Wall(w) => format!("particle {} touches the wall \"{}\"", c.particle, self.walls[w as usize]),
-            Touched::Particle(p) => format!("particle {} touches particle {p}", c.particle),
+    fn touched(&self, t: Touching) -> String {
+        match t {
+            Touching::Wall { particle, wall, .. } => format!("particle {particle} touches the wall \"{}\"", self.walls[wall as usize]),
+            Touching::Pair { particle, other, .. } => format!("particle {particle} touches particle {other}"),
         }
     }
 }
@@ -106,6 +109,10 @@ fn watch_events(world: &mut World) {
     let stepping = !world.contains_resource::<SamplingOnly>();
     let clock = *world.resource::<Clock>();
     world.resource_scope(|world, mut log: Mut<EventLog>| {
+        let count = world.query_filtered::<(), With<Particle>>().iter(world).len();
+        if log.groups.len() != count {
+            log.groups = by_id::<GroupIndex>(world).into_iter().map(|g| g.0).collect();
+        }
         for k in 0..log.watches.len() {
             if log.watches[k].happened.is_some() {
                 continue;
@@ -114,12 +121,12 @@ fn watch_events(world: &mut World) {
                 Look::Impact { group, targets } => {
                     let mut first = None;
                     if stepping {
-                        for_each_target_contact(world, *group, targets, |c| {
-                            first.get_or_insert(*c);
+                        for_each_touching(world, &log.groups, *group, targets, |t| {
+                            first.get_or_insert(t);
                         });
                     }
                     match first {
-                        Some(c) => (log.watches[k].energy, Some(log.touched(&c))),
+                        Some(t) => (log.watches[k].energy, Some(log.touched(t))),
                         None => {
                             let (translational, rotational) = group_kinetic_energy(world, *group);
                             (translational + rotational, None)
@@ -218,7 +225,7 @@ impl Plugin for EventsPlugin {
             };
             watches.push(Watch { spec: spec.clone(), look, energy: f64::NAN, happened: None });
         }
-        world.insert_resource(EventLog { watches, walls: index.walls.clone(), file: ctx.out_dir.join(FILE) });
+        world.insert_resource(EventLog { watches, groups: Vec::new(), walls: index.walls.clone(), file: ctx.out_dir.join(FILE) });
         schedule.add_systems(watch_events.run_if(pending).in_set(DiagnosticsSystems::Events));
         Ok(())
     }

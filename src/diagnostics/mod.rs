@@ -192,39 +192,47 @@ pub struct TargetContact {
     pub point: DVec3,
 }
 
+/// Where a touching contact between a group's particle and a target is stored.
+#[derive(Clone, Copy, Debug)]
+pub enum Touching {
+    /// An entry of the pair list.
+    Pair {
+        /// Its place in the list.
+        k: usize,
+        /// The group's particle (id).
+        particle: usize,
+        /// The target particle (id).
+        other: usize,
+    },
+    /// An entry of the wall contacts.
+    Wall {
+        /// Its place in the contacts.
+        k: usize,
+        /// The group's particle (id).
+        particle: usize,
+        /// The wall's index.
+        wall: u16,
+    },
+}
+
 /// Calls `visit` for every touching contact between a particle of `group` and a target
-/// particle or wall, in a fixed order (pairs in list order, then walls by particle).
-pub fn for_each_target_contact(world: &mut World, group: u16, targets: &Targets, mut visit: impl FnMut(&TargetContact)) {
-    // Group, centre and radius by id, in one pass (a time mean runs this every step).
-    let mut q = world.query_filtered::<(&ParticleId, &GroupIndex, &Position, &Radius), With<Particle>>();
-    let n = q.iter(world).len();
-    let (mut groups, mut x, mut r) = (vec![0u16; n], vec![DVec3::ZERO; n], vec![0.0; n]);
-    for (id, g, p, radius) in q.iter(world) {
-        let k = id.0 as usize;
-        (groups[k], x[k], r[k]) = (g.0, p.0, radius.0);
-    }
-    if let (Some(list), Some(contacts)) = (world.get_resource::<NeighborList>(), world.get_resource::<PairContacts>()) {
+/// particle or wall, in a fixed order (pairs in list order, then walls by particle);
+/// `groups` is every particle's group by id.
+pub fn for_each_touching(world: &World, groups: &[u16], group: u16, targets: &Targets, mut visit: impl FnMut(Touching)) {
+    // Against walls only, the pair list is not scanned.
+    if targets.groups.iter().any(|t| *t)
+        && let (Some(list), Some(contacts)) = (world.get_resource::<NeighborList>(), world.get_resource::<PairContacts>())
+    {
         for (k, &[i, j]) in list.pairs.iter().enumerate() {
             if contacts.normal[k] == 0.0 {
                 continue;
             }
             let (i, j) = (i as usize, j as usize);
-            let (sign, particle, other) = if groups[i] == group && targets.groups[groups[j] as usize] {
-                (-1.0, i, j)
+            if groups[i] == group && targets.groups[groups[j] as usize] {
+                visit(Touching::Pair { k, particle: i, other: j });
             } else if groups[j] == group && targets.groups[groups[i] as usize] {
-                (1.0, j, i)
-            } else {
-                continue;
-            };
-            // The contact point, R − δ/2 from i's centre towards j.
-            let d = x[j] - x[i];
-            let dist = d.length();
-            visit(&TargetContact {
-                particle: particle as u32,
-                touched: Touched::Particle(other as u32),
-                force: sign * contacts.output[k].force,
-                point: x[i] + (r[i] - 0.5 * (r[i] + r[j] - dist)) * d / dist,
-            });
+                visit(Touching::Pair { k, particle: j, other: i });
+            }
         }
     }
     if let Some(walls) = world.get_resource::<WallContacts>() {
@@ -235,12 +243,47 @@ pub fn for_each_target_contact(world: &mut World, group: u16, targets: &Targets,
             for k in walls.start[p] as usize..walls.start[p + 1] as usize {
                 let wall = walls.keys[k].0;
                 if walls.normal[k] != 0.0 && targets.walls[wall as usize] {
-                    let (n, delta) = walls.geometry[k];
-                    visit(&TargetContact { particle: p as u32, touched: Touched::Wall(wall), force: -walls.force[k], point: x[p] + (r[p] - 0.5 * delta) * n });
+                    visit(Touching::Wall { k, particle: p, wall });
                 }
             }
         }
     }
+}
+
+/// Calls `visit` for every touching contact between a particle of `group` and a target
+/// particle or wall, with its force and point, in [`for_each_touching`]'s order.
+pub fn for_each_target_contact(world: &mut World, group: u16, targets: &Targets, mut visit: impl FnMut(&TargetContact)) {
+    // Group, centre and radius by id, in one pass (a time mean runs this every step).
+    let mut q = world.query_filtered::<(&ParticleId, &GroupIndex, &Position, &Radius), With<Particle>>();
+    let n = q.iter(world).len();
+    let (mut groups, mut x, mut r) = (vec![0u16; n], vec![DVec3::ZERO; n], vec![0.0; n]);
+    for (id, g, p, radius) in q.iter(world) {
+        let k = id.0 as usize;
+        (groups[k], x[k], r[k]) = (g.0, p.0, radius.0);
+    }
+    let world = &*world;
+    for_each_touching(world, &groups, group, targets, |t| match t {
+        Touching::Pair { k, particle, other } => {
+            let contacts = world.resource::<PairContacts>();
+            // The force on the target; the contact point R − δ/2 from the pair's first
+            // particle (list order) towards the second.
+            let [i, j] = world.resource::<NeighborList>().pairs[k].map(|i| i as usize);
+            let sign = if particle == i { -1.0 } else { 1.0 };
+            let d = x[j] - x[i];
+            let dist = d.length();
+            visit(&TargetContact {
+                particle: particle as u32,
+                touched: Touched::Particle(other as u32),
+                force: sign * contacts.output[k].force,
+                point: x[i] + (r[i] - 0.5 * (r[i] + r[j] - dist)) * d / dist,
+            });
+        }
+        Touching::Wall { k, particle: p, wall } => {
+            let walls = world.resource::<WallContacts>();
+            let (n, delta) = walls.geometry[k];
+            visit(&TargetContact { particle: p as u32, touched: Touched::Wall(wall), force: -walls.force[k], point: x[p] + (r[p] - 0.5 * delta) * n });
+        }
+    });
 }
 
 /// The group index of a name (checked when the scene was resolved).
