@@ -132,81 +132,116 @@ pub fn compute_pair_contacts(
     else {
         return;
     };
-    let rolling = config.rolling;
     let contacts = &mut *contacts;
     contacts.follow(&list);
-    let (dt, law) = (solver.dt, config.law);
-    let kicks = kicks.as_deref();
-    let starts = &list.first_start;
-    (
-        force.bypass_change_detection().par_chunks_mut(CHUNK),
-        torque.bypass_change_detection().par_chunks_mut(CHUNK),
-        split_by_chunks(&mut contacts.shear, starts),
-        split_by_chunks(&mut contacts.output, starts),
-        split_by_chunks(&mut contacts.normal, starts),
-        split_by_chunks_or_empty(&mut contacts.rolling, starts),
-    )
-        .into_par_iter()
-        .enumerate()
-        .for_each(|(c, (fs, ts, shears, outputs, normals, moments))| {
-            let base = starts[c * CHUNK] as usize;
-            for (q, (f, t)) in fs.iter_mut().zip(ts.iter_mut()).enumerate() {
-                let i = c * CHUNK + q;
-                let (xi, vi, wi, ri) = (x[i].0, v[i].0, w[i].0, r[i].0);
-                let inv_mi = motion[i].inverse_mass(m[i].0);
-                let (mut fi, mut ti, mut rolling_load) = (DVec3::ZERO, DVec3::ZERO, 0.0);
-                for k in starts[i] as usize..starts[i + 1] as usize {
-                    let (j, slot) = (list.pairs[k][1] as usize, k - base);
-                    let normal = &mut normals[slot];
-                    let d = x[j].0 - xi;
-                    let rj = r[j].0;
-                    let dist2 = d.length_squared();
-                    // Most listed pairs are within the skin but not touching: decide cheaply.
-                    let apart = dist2 >= (ri + rj) * (ri + rj);
-                    if apart || (inv_mi == 0.0 && motion[j] != Motion::Free) {
-                        if *normal != 0.0 {
-                            *normal = 0.0;
-                            shears[slot] = DVec3::ZERO;
-                            if let Some(m) = moments.get_mut(slot) {
-                                *m = ContactMoments::default();
+    let bodies = Bodies { x, v, w, r, m, mat, motion };
+    let pass = PairPass { list: &list, table: &table, law: config.law, dt: solver.dt, kicks: kicks.as_deref(), bodies };
+    let (force, torque) = (force.bypass_change_detection(), torque.bypass_change_detection());
+    // One loop per rolling model, each compiled on its own: the loop without rolling
+    // friction carries none of the others' code.
+    match config.rolling {
+        None => pass.run::<NO_ROLLING>(contacts, force, torque),
+        Some(RollingModel::ConstantTorque) => pass.run::<CONSTANT_TORQUE>(contacts, force, torque),
+        Some(RollingModel::ElasticPlastic) => pass.run::<ELASTIC_PLASTIC>(contacts, force, torque),
+    }
+}
+
+const NO_ROLLING: u8 = 0;
+const CONSTANT_TORQUE: u8 = 1;
+const ELASTIC_PLASTIC: u8 = 2;
+
+/// The particles' columns the pair pass reads.
+struct Bodies<'a> {
+    x: &'a [Position],
+    v: &'a [Velocity],
+    w: &'a [AngularVelocity],
+    r: &'a [Radius],
+    m: &'a [Mass],
+    mat: &'a [MaterialIndex],
+    motion: &'a [Motion],
+}
+
+/// What the pair pass reads besides the contacts it updates.
+struct PairPass<'a> {
+    list: &'a NeighborList,
+    table: &'a InteractionTable,
+    law: ContactLaw,
+    dt: f64,
+    kicks: Option<&'a HalfKicks>,
+    bodies: Bodies<'a>,
+}
+
+impl PairPass<'_> {
+    fn run<const ROLLING: u8>(&self, contacts: &mut PairContacts, force: &mut [Force], torque: &mut [Torque]) {
+        let PairPass { list, table, law, dt, kicks, bodies: Bodies { x, v, w, r, m, mat, motion } } = self;
+        let (law, dt, kicks) = (*law, *dt, *kicks);
+        let starts = &list.first_start;
+        (
+            force.par_chunks_mut(CHUNK),
+            torque.par_chunks_mut(CHUNK),
+            split_by_chunks(&mut contacts.shear, starts),
+            split_by_chunks(&mut contacts.output, starts),
+            split_by_chunks(&mut contacts.normal, starts),
+            split_by_chunks_or_empty(&mut contacts.rolling, starts),
+        )
+            .into_par_iter()
+            .enumerate()
+            .for_each(|(c, (fs, ts, shears, outputs, normals, moments))| {
+                let base = starts[c * CHUNK] as usize;
+                for (q, (f, t)) in fs.iter_mut().zip(ts.iter_mut()).enumerate() {
+                    let i = c * CHUNK + q;
+                    let (xi, vi, wi, ri) = (x[i].0, v[i].0, w[i].0, r[i].0);
+                    let inv_mi = motion[i].inverse_mass(m[i].0);
+                    let (mut fi, mut ti, mut rolling_load) = (DVec3::ZERO, DVec3::ZERO, 0.0);
+                    for k in starts[i] as usize..starts[i + 1] as usize {
+                        let (j, slot) = (list.pairs[k][1] as usize, k - base);
+                        let normal = &mut normals[slot];
+                        let d = x[j].0 - xi;
+                        let rj = r[j].0;
+                        let dist2 = d.length_squared();
+                        // Most listed pairs are within the skin but not touching: decide cheaply.
+                        let apart = dist2 >= (ri + rj) * (ri + rj);
+                        if apart || (inv_mi == 0.0 && motion[j] != Motion::Free) {
+                            if *normal != 0.0 {
+                                *normal = 0.0;
+                                shears[slot] = DVec3::ZERO;
+                                if ROLLING == ELASTIC_PLASTIC {
+                                    moments[slot] = ContactMoments::default();
+                                }
                             }
+                            continue;
                         }
-                        continue;
-                    }
-                    let inv_mj = motion[j].inverse_mass(m[j].0);
-                    let body_i = PairBody { x: xi, v: vi, w: wi, r: ri, inv_m: inv_mi };
-                    let body_j = PairBody { x: x[j].0, v: v[j].0, w: w[j].0, r: rj, inv_m: inv_mj };
-                    let (point, arm_i, arm_j) = pair_point(&body_i, &body_j, dist2.sqrt(), kicks.map(|k| (k, i, j)));
-                    let n = point.n;
-                    let coefficients = table.get(mat[i].0, mat[j].0);
-                    let res = hertz_mindlin(coefficients, &point, &law, &mut shears[slot], dt);
-                    let n_cross_f = n.cross(res.force_on_i);
-                    let mut output = PairOutput { force: res.force_on_i, torque_second: arm_j * n_cross_f, rolling: 0.0 };
-                    fi += res.force_on_i;
-                    ti += arm_i * n_cross_f;
-                    match rolling {
-                        Some(RollingModel::ConstantTorque) => {
+                        let inv_mj = motion[j].inverse_mass(m[j].0);
+                        let body_i = PairBody { x: xi, v: vi, w: wi, r: ri, inv_m: inv_mi };
+                        let body_j = PairBody { x: x[j].0, v: v[j].0, w: w[j].0, r: rj, inv_m: inv_mj };
+                        let (point, arm_i, arm_j) = pair_point(&body_i, &body_j, dist2.sqrt(), kicks.map(|k| (k, i, j)));
+                        let n = point.n;
+                        let coefficients = table.get(mat[i].0, mat[j].0);
+                        let res = hertz_mindlin(coefficients, &point, &law, &mut shears[slot], dt);
+                        let n_cross_f = n.cross(res.force_on_i);
+                        let mut output = PairOutput { force: res.force_on_i, torque_second: arm_j * n_cross_f, rolling: 0.0 };
+                        fi += res.force_on_i;
+                        ti += arm_i * n_cross_f;
+                        if ROLLING == CONSTANT_TORQUE {
                             output.rolling = coefficients.rolling_friction * res.normal.max(0.0);
                             rolling_load += output.rolling;
-                        }
-                        Some(RollingModel::ElasticPlastic) => {
+                        } else if ROLLING == ELASTIC_PLASTIC {
                             let springs = SpinSprings::at(coefficients, &law, &point, res.normal, point.r_star);
                             let m = springs.update(n, wi - w[j].0, &mut moments[slot], dt);
                             ti -= m;
                             output.torque_second += m;
                         }
-                        None => {}
+                        outputs[slot] = output;
+                        *normal = if res.normal == 0.0 { f64::MIN_POSITIVE } else { res.normal };
                     }
-                    outputs[slot] = output;
-                    *normal = if res.normal == 0.0 { f64::MIN_POSITIVE } else { res.normal };
+                    if ROLLING == CONSTANT_TORQUE {
+                        ti += rolling_torque(rolling_load, ri, wi);
+                    }
+                    f.0 += fi;
+                    t.0 += ti;
                 }
-                if rolling == Some(RollingModel::ConstantTorque) {
-                    ti += rolling_torque(rolling_load, ri, wi);
-                }
-                f.0 += fi;
-                t.0 += ti;
-            }
-        });
+            });
+    }
 }
 
 /// Adds to every particle the shares of the pairs it is second in, in list order (and
