@@ -54,6 +54,30 @@ fn the_peak_force_of_chung_ooi_1_converges_at_second_order_in_dt() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// The closed elastic box (scenarios/verification/elastic_box.ron): nothing dissipates, so
+/// the energy ledger's closure is the integrator's energy error, with a zero reference. Its
+/// largest magnitude over 2 s is second order in dt (measured 2.14; velocity Verlet is
+/// symplectic and second order) and below the 0.1 % of tests/energy.rs at 10 % of the
+/// Rayleigh step (measured 0.047 %). The report gives each error relative to the scale.
+#[test]
+fn the_energy_error_of_a_closed_elastic_box_is_second_order_in_dt() {
+    let dir = out_dir("box");
+    let (code, stderr) = flexdem(&["sweep", &repo("sweeps/elastic_box_dt.ron"), "--out", dir.to_str().unwrap(), "--threads", "1"]);
+    assert_eq!(code, 0, "{stderr}");
+    let runs = runs(&dir, &["energy_error", "energy_error_at_end"]);
+    assert_eq!(runs.len(), 5);
+    let err: Vec<(f64, f64)> = runs.iter().map(|r| (r.dt, r.observables[0].unwrap())).collect();
+    for (dt, e) in &err {
+        println!("dt {dt:.3e}: largest |closure| {e:.3e}");
+    }
+    let order = order_of_convergence(&err).unwrap();
+    assert!((1.8..2.5).contains(&order), "observed order {order:.3}");
+    assert!(err[2].1 < 1e-3, "at 10 % of the Rayleigh step the energy error is below 0.1 %: {:.2e}", err[2].1);
+    let md = std::fs::read_to_string(dir.join("sweep.md")).unwrap();
+    assert!(md.contains("errors relative to 1e0") && md.contains(&format!("- energy_error: {order:.2}")), "{md}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// Writes a sweep file `<name>.ron` in `dir` on Chung & Ooi test 1 with these fields
 /// (knobs, observables, …) after its name and scenario.
 fn sweep_file(dir: &Path, name: &str, fields: &str) -> PathBuf {
@@ -175,7 +199,12 @@ fn a_setting_above_the_stability_bound_is_recorded_as_refused() {
     std::fs::write(&zero, std::fs::read_to_string(&file).unwrap().replace("measure: Max)", "measure: Max, reference: Some(0.0))")).unwrap();
     let (code, stderr) = flexdem(&["sweep", zero.to_str().unwrap(), "--out", dir.join("out_zero").to_str().unwrap()]);
     assert_eq!(code, 2);
-    assert!(stderr.contains("zero.ron:3:") && stderr.contains("has no relative error"), "{stderr}");
+    assert!(stderr.contains("zero.ron:3:") && stderr.contains("has no relative error") && stderr.contains("scale"), "{stderr}");
+    // Neither has a scale that is not positive.
+    let scale = dir.join("scale.ron");
+    std::fs::write(&scale, std::fs::read_to_string(&file).unwrap().replace("measure: Max)", "measure: Max, reference: Some(0.0), scale: Some(-1))")).unwrap();
+    let (code, stderr) = flexdem(&["sweep", scale.to_str().unwrap(), "--out", dir.join("out_scale").to_str().unwrap()]);
+    assert!(code == 2 && stderr.contains("scale.ron:3:") && stderr.contains("a scale of -1"), "{stderr}");
     // An unknown column is an error located in the sweep file, before any run.
     let bad = dir.join("bad.ron");
     std::fs::write(&bad, std::fs::read_to_string(&file).unwrap().replace("contact_normal_force_N", "contact_force_kN")).unwrap();

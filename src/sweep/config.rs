@@ -146,6 +146,11 @@ pub struct ObservableSpec {
     /// The analytic or published value it is compared with (default: the reference setting's).
     #[serde(default)]
     pub reference: Option<f64>,
+    /// What the error is relative to, if not the reference: the error is
+    /// |mean − reference| / scale. For a quantity whose reference is zero (the closure
+    /// error of an energy ledger, already relative to the energy in play: scale 1).
+    #[serde(default)]
+    pub scale: Option<f64>,
 }
 
 /// The ensemble of each setting: perturbed copies of the initial state.

@@ -92,10 +92,13 @@ impl Sweep {
             if s.observables[..k].iter().any(|p| p.name == o.name) {
                 return Err(src.error_in(&[At::Field("observables"), At::Item(k), At::Field("name")], format!("two observables are named \"{}\"", o.name)));
             }
-            if let Some(r) = o.reference.filter(|r| !(r.is_finite() && *r != 0.0)) {
+            if let Some(scale) = o.scale.filter(|c| !(c.is_finite() && *c > 0.0)) {
+                return Err(src.error_in(&[At::Field("observables"), At::Item(k), At::Field("scale")], format!("a scale of {scale} makes no relative error")).with_hint("give a positive value"));
+            }
+            if let Some(r) = o.reference.filter(|r| !(r.is_finite() && (*r != 0.0 || o.scale.is_some()))) {
                 return Err(src
                     .error_in(&[At::Field("observables"), At::Item(k), At::Field("reference")], format!("a reference of {r} has no relative error"))
-                    .with_hint("errors are relative to the reference: give a finite, non-zero value, or leave it out to compare with the reference setting"));
+                    .with_hint("errors are relative to the reference: give a finite, non-zero value, leave it out to compare with the reference setting, or give the scale the error is relative to (scale: 1 for a quantity that is already relative)"));
             }
         }
         if s.reference_setting >= self.settings.len() {

@@ -16,6 +16,9 @@ pub enum Measure {
     Max,
     /// The smallest value (refined between samples).
     Min,
+    /// The largest magnitude |y| over the samples (a signed error that may drift either
+    /// way; not refined between samples, as an error need not be smooth).
+    MaxAbs,
     /// The value at this time, s (linear between samples).
     At(f64),
     /// The last value.
@@ -32,6 +35,7 @@ impl Measure {
         match self {
             Measure::Max => "max".to_owned(),
             Measure::Min => "min".to_owned(),
+            Measure::MaxAbs => "max |·|".to_owned(),
             Measure::At(t) => format!("at {t} s"),
             Measure::Final => "final".to_owned(),
             Measure::Integral => "time integral".to_owned(),
@@ -48,6 +52,7 @@ pub fn measure(series: &[(f64, f64)], m: Measure) -> Option<f64> {
     match m {
         Measure::Max => Some(peak(&s, 1.0)),
         Measure::Min => Some(-peak(&s, -1.0)),
+        Measure::MaxAbs => Some(s.iter().map(|p| p.1.abs()).fold(0.0, f64::max)),
         Measure::Final => Some(last.1),
         Measure::Integral => Some(s.windows(2).map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0)).sum()),
         Measure::At(t) => {
@@ -130,6 +135,10 @@ mod tests {
         assert!((measure(&s, Measure::Max).unwrap() - 5.0).abs() < 1e-12);
         let neg: Vec<_> = s.iter().map(|&(t, y)| (t, -y)).collect();
         assert!((measure(&neg, Measure::Min).unwrap() + 5.0).abs() < 1e-12);
+        // The largest magnitude, on either side of zero.
+        let drift = [(0.0, 0.0), (1.0, 2e-4), (2.0, -3e-4), (3.0, 1e-4)];
+        assert_eq!(measure(&drift, Measure::MaxAbs), Some(3e-4));
+        assert_eq!(measure(&drift[..2], Measure::MaxAbs), Some(2e-4));
     }
 
     #[test]

@@ -90,9 +90,10 @@ pub fn summarise(spec: &SweepSpec, settings: usize, runs: &[RunRecord]) -> Repor
         .collect();
     for s in &mut summaries {
         s.errors = (0..n_obs)
-            .map(|k| match (s.values[k], references[k]) {
-                (Some((mean, _)), Some(r)) if r != 0.0 => Some((mean - r).abs() / r.abs()),
-                // A zero reference has no relative error (given references are never zero).
+            .map(|k| match (s.values[k], references[k], spec.observables[k].scale) {
+                (Some((mean, _)), Some(r), Some(scale)) => Some((mean - r).abs() / scale),
+                (Some((mean, _)), Some(r), None) if r != 0.0 => Some((mean - r).abs() / r.abs()),
+                // A zero reference has no relative error (given ones are not zero without a scale).
                 _ => None,
             })
             .collect();
@@ -136,11 +137,14 @@ pub fn markdown(spec: &SweepSpec, report: &Report, command: &str) -> String {
     let _ = writeln!(md, "Scenario `{}`; {} settings × {} runs; tolerance {}. Made by `{command}`; the runs are in `sweep.csv`.\n", spec.scenario, report.settings.len(), spec.ensemble.runs, pct(spec.tolerance));
     let _ = writeln!(md, "| observable | column | measure | reference |\n|---|---|---|---|");
     for (k, o) in spec.observables.iter().enumerate() {
-        let r = match (o.reference, report.references[k]) {
+        let mut r = match (o.reference, report.references[k]) {
             (Some(r), _) => format!("{r:.6e} (given)"),
             (None, Some(r)) => format!("{r:.6e} (setting {})", spec.reference_setting),
             (None, None) => "none".to_owned(),
         };
+        if let Some(scale) = o.scale {
+            r += &format!("; errors relative to {scale:e}");
+        }
         let _ = writeln!(md, "| {} | `{}` | {} | {r} |", o.name, o.column, o.measure.describe());
     }
     let wall_ref = report.settings.iter().find(|s| s.setting == spec.reference_setting).map(|s| s.wall);
