@@ -6,6 +6,8 @@ use flexdem::diagnostics::config::EventSpec;
 use flexdem::diagnostics::events::EventLog;
 use flexdem::diagnostics::SeriesTable;
 use flexdem::Simulation;
+use rerun::external::re_log_encoding::DecoderApp;
+use rerun::log::{Chunk, LogMsg};
 
 /// A ball of radius R released at rest with its bottom h above a floor: velocity Verlet is
 /// exact under constant gravity, so at the end of step n its bottom is at h − ½ g (n dt)²
@@ -25,7 +27,8 @@ fn an_impact_is_placed_at_the_step_the_ball_first_touches_the_floor() {
           generators: [(name: \"ball\", material: \"rock\", layout: List([(position: (0, 0, {z}), radius: {r})]))],
           walls: [(name: \"floor\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))],
           outputs: [Csv(file: \"s.csv\", interval: 0.01, series: [Kinetic(group: \"ball\", impact: [\"floor\"])]),
-                    Particles(dir: \"dump\", events: [Impact(group: \"ball\", on: [\"floor\"])])])",
+                    Particles(dir: \"dump\", events: [Impact(group: \"ball\", on: [\"floor\"])]),
+                    Rrd(file: \"run.rrd\", interval: 0.05)])",
         z = r + h
     );
     let mut scene = common::scene(&text);
@@ -76,6 +79,19 @@ fn an_impact_is_placed_at_the_step_the_ball_first_touches_the_floor() {
     assert_eq!(&rows[0][0], "impact of \"ball\" on \"floor\"");
     assert_eq!(rows[0][1].parse::<u64>().unwrap(), happened.step);
     assert_eq!(rows[0][2].parse::<f64>().unwrap(), happened.time);
+
+    // The recording logs it under `events` at its time (the viewer's events tab).
+    let bytes = std::fs::read(dir.join("run.rrd")).unwrap();
+    let mut logged = Vec::new();
+    for msg in DecoderApp::decode_eager(std::io::BufReader::new(&bytes[..])).unwrap() {
+        let LogMsg::ArrowMsg(store, arrow) = msg.unwrap() else { continue };
+        let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
+        if store.is_recording() && chunk.entity_path().to_string() == "/events" {
+            let times = chunk.timelines().iter().find(|(name, _)| name.as_str() == "sim_time").map(|(_, c)| c.times_raw().to_vec()).unwrap();
+            logged.extend(times);
+        }
+    }
+    assert_eq!(logged, [(happened.time * 1e9).round() as i64], "one entry, at the impact's time");
 }
 
 /// A bond pulled apart at v = 0.01 m/s breaks in tension when S_n v t reaches σ_c, at

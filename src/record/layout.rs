@@ -6,11 +6,12 @@
 //! Tabs group the columns sharing a prefix and a unit (`debris energy (J)`: both kinetic
 //! energies), so that no plot mixes units. Coordinates (`mesh_max_tension_x_m`) and event
 //! times (`debris_impact_time_s`) stay in the recording but get no tab: as curves they say
-//! nothing.
+//! nothing. The events of the run (the first impact, the first break) get the last tab, a
+//! log of their times and causes.
 
 use crate::diagnostics::Column;
 use rerun::blueprint::components::{LoopMode, PanelState, PlayState};
-use rerun::blueprint::{Blueprint, BlueprintActivation, BlueprintPanel, Horizontal, SelectionPanel, Spatial3DView, Tabs, TimePanel, TimeSeriesView};
+use rerun::blueprint::{Blueprint, BlueprintActivation, BlueprintPanel, Horizontal, SelectionPanel, Spatial3DView, Tabs, TextLogView, TimePanel, TimeSeriesView};
 
 /// Seconds of viewing the whole run takes at the recording's playback speed.
 pub const VIEWING_SECONDS: f64 = 60.0;
@@ -60,12 +61,16 @@ fn groups(columns: &[Column]) -> Vec<(String, Vec<String>)> {
 /// Sends the layout for a recording of a run lasting `duration` s whose series are
 /// `columns` (time excluded), whose frames start at `from` s (a continued run's: it plays
 /// what is left in the same minute).
-pub fn send_layout(rec: &rerun::RecordingStream, columns: &[Column], duration: f64, from: f64) -> rerun::RecordingStreamResult<()> {
+pub fn send_layout(rec: &rerun::RecordingStream, columns: &[Column], events: bool, duration: f64, from: f64) -> rerun::RecordingStreamResult<()> {
     let scene = Spatial3DView::new("scene").with_origin("/world");
-    let tabs: Vec<rerun::blueprint::ContainerLike> = groups(columns)
+    let mut tabs: Vec<rerun::blueprint::ContainerLike> = groups(columns)
         .into_iter()
         .map(|(title, headers)| TimeSeriesView::new(title).with_origin("/series").with_contents(headers.iter().map(|h| format!("+ /series/{h}"))).into())
         .collect();
+    // The events as they happen (a click on one moves the time cursor there).
+    if events {
+        tabs.push(TextLogView::new("events").with_origin("/events").into());
+    }
     let root = if tabs.is_empty() { Horizontal::new([scene.into()]) } else { Horizontal::new([scene.into(), Tabs::new(tabs).into()]).with_column_shares([3.0, 2.0]) };
     // Collapsed: the play controls and the time slider, without the streams list.
     let time = TimePanel::new()

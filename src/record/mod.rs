@@ -11,7 +11,9 @@
 //!   `max_tension`, or at the frame's largest; compressed bonds blue); broken bonds are removed from the lines
 //!   and shown as yellow points at their centre in `world/broken_bonds`;
 //! - `world/walls/<name>`: wall geometry (static; moving walls are logged every frame);
-//! - `series/*`: kinetic energies, contact counts and the largest bond tension, as scalars.
+//! - `series/*`: kinetic energies, contact counts and the largest bond tension, as scalars;
+//! - `events`: each event of the run (an impact, the first break) as a text log entry at
+//!   the step it happened, with its cause.
 //!
 //! The stream is built in memory; the file is created by [`Plugin::open_outputs`] (never
 //! by `flexdem check`), flushed after every frame (a write that fails stops the run) and
@@ -26,6 +28,7 @@ use crate::diagnostics::{bond_sample, global_sample, SeriesTable};
 use crate::output::WriteFailure;
 use crate::plugin::{BuildCtx, Plugin};
 use crate::diagnostics::config::OutputSpec;
+use crate::diagnostics::events::{describe, EventLog};
 use std::path::PathBuf;
 use crate::schedule::{OutputSystems, SamplingOnly};
 use crate::world::time::Clock;
@@ -199,6 +202,21 @@ pub fn record_frame(world: &mut World) {
     }
 }
 
+/// Logs the events that happened at this step under `events`, at the step's time: the
+/// impact or the break and its cause.
+pub fn record_events(clock: Res<Clock>, log: Option<Res<EventLog>>, recorder: Res<Recorder>, mut failure: ResMut<WriteFailure>) {
+    let Some(log) = log else { return };
+    for (event, happened) in log.list() {
+        let Some(h) = happened.filter(|h| h.step == clock.step) else { continue };
+        recorder.rec.set_time_sequence("step", clock.step as i64);
+        recorder.rec.set_duration_secs("sim_time", h.time);
+        let text = format!("{}: {}", describe(event), h.cause);
+        if let Err(e) = recorder.rec.log("events", &rerun::TextLog::new(text).with_level(rerun::TextLogLevel::INFO)) {
+            failure.report(format!("cannot record the events in {}: {e}", recorder.path.display()));
+        }
+    }
+}
+
 /// Logs every column of the series row sampled in this step, at the sample's time.
 pub fn record_series(clock: Res<Clock>, table: Option<Res<SeriesTable>>, recorder: Res<Recorder>, mut failure: ResMut<WriteFailure>) {
     let Some(table) = table else { return };
@@ -263,13 +281,14 @@ impl Plugin for RecordPlugin {
                 .to_vec(),
         };
         let duration = ctx.steps as f64 * ctx.dt;
-        layout::send_layout(&rec, &columns, duration, 0.0).map_err(|e| format!("cannot write the viewer layout: {e}"))?;
+        let events = world.contains_resource::<EventLog>();
+        layout::send_layout(&rec, &columns, events, duration, 0.0).map_err(|e| format!("cannot write the viewer layout: {e}"))?;
         let interval_steps = ((interval / ctx.dt).round() as u64).max(1);
         let path = ctx.out_dir.join(&self.path);
         world.insert_resource(Recorder { rec, path, opened: false, interval_steps, last_frame: None, plane_square, max_speed, max_tension, layout: (columns, duration), id, groups });
         // Until the recording is closed (finish_outputs takes it).
         let open = resource_exists::<Recorder>;
-        schedule.add_systems((record_frame, record_series).chain().run_if(open).in_set(OutputSystems::Recording));
+        schedule.add_systems((record_frame, record_series, record_events).chain().run_if(open).in_set(OutputSystems::Recording));
         Ok(())
     }
 
@@ -303,7 +322,8 @@ impl Plugin for RecordPlugin {
         let failed = |e: rerun::RecordingStreamError| format!("cannot write the recording {}: {e}", path.display());
         let (columns, duration) = recorder.layout.clone();
         recorder.last_frame = Some(step);
-        layout::send_layout(&rec, &columns, duration, world.resource::<Clock>().time).map_err(failed)?;
+        let events = world.contains_resource::<EventLog>();
+        layout::send_layout(&rec, &columns, events, duration, world.resource::<Clock>().time).map_err(failed)?;
         log_frame(world).map_err(failed)
     }
 
