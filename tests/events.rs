@@ -123,6 +123,25 @@ fn the_first_break_is_placed_at_the_step_the_bond_breaks() {
     assert_eq!(frames, 5);
 }
 
+/// `flexdem run` tells an event in its log when it happens (at the end of the 5 % of the run
+/// it happened in, before the progress line), and lists every event at its end.
+#[test]
+fn the_run_tells_each_event_as_it_happens_and_at_its_end() {
+    let dir = common::fresh_dir("events-cli");
+    let file = dir.join("pull.ron");
+    std::fs::write(&file, common::pull_scene(0.02, "Particles(dir: \"dump\", events: [FirstBreak])")).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_flexdem")).args(["run", file.to_str().unwrap(), "--out", dir.join("run").to_str().unwrap()]).output().unwrap();
+    let (stderr, stdout) = (String::from_utf8_lossy(&out.stderr), String::from_utf8_lossy(&out.stdout));
+    assert!(out.status.success(), "{stderr}");
+    // The break at 0.01 s is told after the 50 % line's segment, before the 55 % line.
+    let told = stderr.find("event: first bond break: t = ").unwrap_or_else(|| panic!("{stderr}"));
+    let half = stderr.find(" 50 %  t = ").unwrap();
+    let after = stderr.find(" 55 %  t = ").unwrap();
+    assert!(half < told && told < after, "{stderr}");
+    // At the step of σ_c / (S_n v) = 0.01 s (within one step), to the step.
+    assert!(stdout.contains("first bond break: t = 0.010010 s (step 1001), bond 0–1") || stdout.contains("first bond break: t = 0.010000 s (step 1000), bond 0–1"), "{stdout}");
+}
+
 /// An event naming a group that does not exist, an impact without a structure and a first
 /// break in a scene without bonds are refused where they are written.
 #[test]

@@ -124,10 +124,12 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>, fro
     bar.set_style(ProgressStyle::with_template("{bar:24} {percent:>3}%  t = {msg}  ETA {eta}").expect("valid template"));
     let every = (total / 500).max(1);
     // Without a terminal (a log file, CI) the bar is hidden: a line every 5 % instead, with
-    // the kinetic energy and the contacts, so that a log shows how the run goes.
-    let segments: u64 = if bar.is_hidden() { 20 } else { 1 };
+    // the kinetic energy and the contacts, so that a log shows how the run goes. Events are
+    // told when the segment they happened in ends (1 % of the run with a bar).
+    let segments: u64 = if bar.is_hidden() { 20 } else { 100 };
     let start = Instant::now();
     let mut result = Ok(());
+    let mut events_told = 0;
     for k in 1..=segments {
         let n = (k * total / segments).saturating_sub(sim.clock().step);
         if result.is_err() || n == 0 {
@@ -139,6 +141,9 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>, fro
                 bar.set_message(format!("{} / {} s", seconds(clock.time, end_time), seconds(end_time, end_time)));
             }
         });
+        for line in new_events(&sim, &mut events_told, end_time) {
+            if bar.is_hidden() { eprintln!("{line}") } else { bar.println(line) }
+        }
         if bar.is_hidden() && result.is_ok() {
             eprintln!("{}", progress_line(&mut sim, first, total, end_time, start.elapsed().as_secs_f64()));
         }
@@ -201,10 +206,9 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>, fro
     }
     if let Some(log) = sim.world.get_resource::<flexdem::diagnostics::events::EventLog>() {
         for (event, happened) in log.list() {
-            let what = flexdem::diagnostics::events::describe(event);
             match happened {
-                Some(h) => println!("{what}: t = {} s (step {}), {}", seconds(h.time, clock.time), h.step, h.cause),
-                None => println!("{what}: did not happen"),
+                Some(h) => println!("{}", event_line(event, h, clock.time)),
+                None => println!("{}: did not happen", flexdem::diagnostics::events::describe(event)),
             }
         }
     }
@@ -232,6 +236,25 @@ fn progress_line(sim: &mut Simulation, first: u64, total: u64, end_time: f64, el
         line.push_str(&format!("\n        {count} bonds, largest tension {tension:.3e} N, {broken} broken"));
     }
     line
+}
+
+/// `impact of "debris" on "wall": t = 1.693942 s (step 49025), particle 5136 touches the wall
+/// "wall"`: six decimals (four digits in exponent form for runs under 0.01 s), as an event
+/// is placed to the step.
+fn event_line(event: &flexdem::diagnostics::config::EventSpec, h: &flexdem::diagnostics::events::Happened, end: f64) -> String {
+    let t = if end < 0.01 { format!("{:.4e}", h.time) } else { format!("{:.6}", h.time) };
+    format!("{}: t = {t} s (step {}), {}", flexdem::diagnostics::events::describe(event), h.step, h.cause)
+}
+
+/// The lines of the events that happened since the `told` first ones (in the order they
+/// happened), and `told` moved past them.
+fn new_events(sim: &Simulation, told: &mut usize, end: f64) -> Vec<String> {
+    let Some(log) = sim.world.get_resource::<flexdem::diagnostics::events::EventLog>() else { return Vec::new() };
+    let mut happened: Vec<_> = log.list().filter_map(|(e, h)| Some((e, h?))).collect();
+    happened.sort_by_key(|(_, h)| h.step);
+    let lines: Vec<String> = happened[(*told).min(happened.len())..].iter().map(|(e, h)| format!("event: {}", event_line(e, h, end))).collect();
+    *told = happened.len();
+    lines
 }
 
 /// A time of a run that ends at `end`, s: four decimals, or four digits in exponent form
