@@ -27,6 +27,10 @@ pub enum Measure {
     Integral,
     /// The first time the series reaches this level, s (linear between samples).
     FirstCrossing(f64),
+    /// The angular frequency of an oscillation, rad/s: π per half period between the first
+    /// and the last of the times the series crosses its time mean (cubic between samples),
+    /// over whole periods, so that an offset of the mean from the centre cancels.
+    Frequency,
 }
 
 impl Measure {
@@ -40,6 +44,7 @@ impl Measure {
             Measure::Final => "final".to_owned(),
             Measure::Integral => "time integral".to_owned(),
             Measure::FirstCrossing(level) => format!("first reaches {level}"),
+            Measure::Frequency => "frequency".to_owned(),
         }
     }
 }
@@ -54,7 +59,7 @@ pub fn measure(series: &[(f64, f64)], m: Measure) -> Option<f64> {
         Measure::Min => Some(-peak(&s, -1.0)),
         Measure::MaxAbs => Some(s.iter().map(|p| p.1.abs()).fold(0.0, f64::max)),
         Measure::Final => Some(last.1),
-        Measure::Integral => Some(s.windows(2).map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0)).sum()),
+        Measure::Integral => Some(integral(&s)),
         Measure::At(t) => {
             if t < s[0].0 || t > last.0 {
                 return None;
@@ -75,7 +80,47 @@ pub fn measure(series: &[(f64, f64)], m: Measure) -> Option<f64> {
             let (a, b) = (s[k - 1], s[k]);
             Some(a.0 + (b.0 - a.0) * (level - a.1) / (b.1 - a.1))
         }
+        Measure::Frequency => frequency(&s),
     }
+}
+
+/// Trapezoid rule.
+fn integral(s: &[(f64, f64)]) -> f64 {
+    s.windows(2).map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0)).sum()
+}
+
+/// See `Measure::Frequency`; `None` with less than one whole period.
+fn frequency(s: &[(f64, f64)]) -> Option<f64> {
+    let span = s.last()?.0 - s[0].0;
+    if span <= 0.0 {
+        return None;
+    }
+    let mean = integral(s) / span;
+    let crossings: Vec<f64> = (0..s.len() - 1).filter(|&k| (s[k].1 < mean) != (s[k + 1].1 < mean)).map(|k| crossing(s, k, mean)).collect();
+    let half_periods = crossings.len().saturating_sub(1) / 2 * 2;
+    (half_periods >= 2).then(|| std::f64::consts::PI * half_periods as f64 / (crossings[half_periods] - crossings[0]))
+}
+
+/// Where the cubic through the samples k − 1 … k + 2 (clamped to the series) reaches `level`
+/// between samples k and k + 1, by bisection: sampled every step, a linear crossing would err
+/// by as much as the integrator does.
+fn crossing(s: &[(f64, f64)], k: usize, level: f64) -> f64 {
+    let first = k.saturating_sub(1).min(s.len().saturating_sub(4));
+    let p = &s[first..(first + 4).min(s.len())];
+    let cubic = |t: f64| -> f64 {
+        p.iter().enumerate().map(|(i, a)| a.1 * p.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, b)| (t - b.0) / (a.0 - b.0)).product::<f64>()).sum::<f64>() - level
+    };
+    let (mut lo, mut hi) = (s[k].0, s[k + 1].0);
+    let rising = cubic(lo) < 0.0;
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if (cubic(mid) < 0.0) == rising {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
 }
 
 /// The largest value of `sign · y`, refined by a parabola through the largest sample and its
@@ -168,6 +213,18 @@ mod tests {
         // NaN marks an undefined sample (W_k before the impact): skipped.
         let gap = vec![(0.0, f64::NAN), (1.0, 3.0)];
         assert_eq!(measure(&gap, Measure::Max), Some(3.0));
+    }
+
+    #[test]
+    fn a_frequency_is_found_from_whole_periods_to_the_sampling_s_fourth_order() {
+        // 3.7 periods of a shifted sine sampled 40 times a period: the time mean is off the
+        // centre, which would make half periods alternate; whole periods cancel it.
+        let omega = 2.0 * std::f64::consts::PI * 1.3;
+        let s = sampled(|t| 0.2 + 1e-3 * (omega * t + 0.4).sin(), 0.0, 1.0 / (1.3 * 40.0), 3 * 40 + 28);
+        let measured = measure(&s, Measure::Frequency).unwrap();
+        assert!((measured / omega - 1.0).abs() < 1e-6, "{measured} vs {omega}");
+        // Less than one period: undefined.
+        assert_eq!(measure(&s[..30], Measure::Frequency), None);
     }
 
     #[test]
