@@ -20,15 +20,22 @@ fn repo(path: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path).display().to_string()
 }
 
+/// Runs the shipped sweep file `sweep` on one thread into a fresh folder named after `name`;
+/// the folder (the caller removes it).
+fn run_shipped(name: &str, sweep: &str) -> PathBuf {
+    let dir = out_dir(name);
+    let (code, stderr) = flexdem(&["sweep", &repo(sweep), "--out", dir.to_str().unwrap(), "--threads", "1"]);
+    assert_eq!(code, 0, "{stderr}");
+    dir
+}
+
 fn runs(dir: &Path, names: &[&str]) -> Vec<RunRecord> {
     read(&dir.join("sweep.csv"), &names.iter().map(|s| s.to_string()).collect::<Vec<_>>()).unwrap()
 }
 
 #[test]
 fn the_peak_force_of_chung_ooi_1_converges_at_second_order_in_dt() {
-    let dir = out_dir("co1");
-    let (code, stderr) = flexdem(&["sweep", &repo("sweeps/chung_ooi_1_dt.ron"), "--out", dir.to_str().unwrap(), "--threads", "1"]);
-    assert_eq!(code, 0, "{stderr}");
+    let dir = run_shipped("co1", "sweeps/chung_ooi_1_dt.ron");
     let runs = runs(&dir, &["peak_force", "kinetic_after"]);
     assert_eq!(runs.len(), 5);
     let hertz = 10696.889;
@@ -61,9 +68,7 @@ fn the_peak_force_of_chung_ooi_1_converges_at_second_order_in_dt() {
 /// Rayleigh step (measured 0.047 %). The report gives each error relative to the scale.
 #[test]
 fn the_energy_error_of_a_closed_elastic_box_is_second_order_in_dt() {
-    let dir = out_dir("box");
-    let (code, stderr) = flexdem(&["sweep", &repo("sweeps/elastic_box_dt.ron"), "--out", dir.to_str().unwrap(), "--threads", "1"]);
-    assert_eq!(code, 0, "{stderr}");
+    let dir = run_shipped("box", "sweeps/elastic_box_dt.ron");
     let runs = runs(&dir, &["energy_error", "energy_error_at_end"]);
     assert_eq!(runs.len(), 5);
     let err: Vec<(f64, f64)> = runs.iter().map(|r| (r.dt, r.observables[0].unwrap())).collect();
@@ -84,9 +89,7 @@ fn the_energy_error_of_a_closed_elastic_box_is_second_order_in_dt() {
 /// (ω Δt)²/24 — second order. Each measured error is that closed form's to 1 % (measured: to 4 digits).
 #[test]
 fn the_bonded_chain_s_frequency_error_is_verlet_s_second_order_phase_error() {
-    let dir = out_dir("chain");
-    let (code, stderr) = flexdem(&["sweep", &repo("sweeps/axial_chain_dt.ron"), "--out", dir.to_str().unwrap(), "--threads", "1"]);
-    assert_eq!(code, 0, "{stderr}");
+    let dir = run_shipped("chain", "sweeps/axial_chain_dt.ron");
     let runs = runs(&dir, &["omega_1"]);
     assert_eq!(runs.len(), 5);
     let omega = 1830.5059771717317;
@@ -107,9 +110,7 @@ fn the_bonded_chain_s_frequency_error_is_verlet_s_second_order_phase_error() {
 /// by the fastest bond modes, the slow ones are converged at any stable step.
 #[test]
 fn a_cantilever_s_first_frequency_does_not_depend_on_the_step() {
-    let dir = out_dir("cantilever");
-    let (code, stderr) = flexdem(&["sweep", &repo("sweeps/cantilever_dt.ron"), "--out", dir.to_str().unwrap(), "--threads", "1"]);
-    assert_eq!(code, 0, "{stderr}");
+    let dir = run_shipped("cantilever", "sweeps/cantilever_dt.ron");
     let runs = runs(&dir, &["omega_1"]);
     assert_eq!(runs.len(), 5);
     let beam = 26.647411310489748;
@@ -310,9 +311,7 @@ fn with_the_lammps_sliding_spring_the_rebound_spin_converges_at_first_order() {
 /// Runs one of the shipped Chung & Ooi 4 sweeps; (dt, relative error of the rebound spin
 /// against setting 0) of every other setting.
 fn spin_errors(name: &str, sweep: &str) -> Vec<(f64, f64)> {
-    let dir = out_dir(name);
-    let (code, stderr) = flexdem(&["sweep", &repo(sweep), "--out", dir.to_str().unwrap(), "--threads", "1"]);
-    assert_eq!(code, 0, "{stderr}");
+    let dir = run_shipped(name, sweep);
     let runs = runs(&dir, &["spin_energy_after", "kinetic_after", "peak_normal_force"]);
     let reference = runs[0].observables[0].unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
@@ -376,9 +375,7 @@ fn predicted_dashpot_velocities_bring_a_damped_rebound_closer_at_practical_steps
     // Chung & Ooi test 3 at e = 0.5, both dashpot velocities (sweeps/chung_ooi_3_dt.ron):
     // at 8 % and 16 % of the Rayleigh step the predicted velocity leaves less than half the
     // rebound-energy error of the half-step one (measured 0.16 % vs 0.86 %, 0.72 % vs 1.75 %).
-    let dir = out_dir("co3");
-    let (code, stderr) = flexdem(&["sweep", &repo("sweeps/chung_ooi_3_dt.ron"), "--out", dir.to_str().unwrap(), "--threads", "1"]);
-    assert_eq!(code, 0, "{stderr}");
+    let dir = run_shipped("co3", "sweeps/chung_ooi_3_dt.ron");
     let runs = runs(&dir, &["kinetic_after", "peak_force"]);
     let exact = 4.9774624e-4;
     let err = |k: usize| (runs[k].observables[0].unwrap() - exact).abs() / exact;
