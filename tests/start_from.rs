@@ -158,3 +158,56 @@ fn starting_a_gateless_scene_from_the_settled_state_is_bit_for_bit_the_gate_remo
         assert_eq!(bits(p), bits(q), "particle {} differs", p.id);
     }
 }
+
+/// The bonded pairs of a simulation, smaller id first.
+fn bonded(sim: &mut Simulation) -> std::collections::BTreeSet<(u32, u32)> {
+    sim.world.query::<&flexdem::bond::Bond>().iter(&sim.world).map(|b| (b.i.min(b.j), b.i.max(b.j))).collect()
+}
+
+#[test]
+fn an_auto_bonding_rule_that_fired_in_the_checkpoint_bonds_only_the_new_particles_and_another_rule_bonds_the_loaded_ones() {
+    let dir = fresh_dir("start-from-auto-bonds");
+    let gate = "(name: \"gate\", material: \"rock\", shape: Plane(point: (0.15, 0, 0), normal: (-1, 0, 0))),";
+    let rule = |radius: f64| format!("auto_bonds: [(between: (\"rock\", \"rock\"), contact_radius: {radius}, bond: \"glue\")],");
+    let glue = "bond_types: [(name: \"glue\", s_n: 1e7, s_t: 1e7)],";
+    // A pile glued where it touched at t = 0, settled for 0.3 s: it now touches in many more pairs.
+    let settle = dir.join("settle.ron");
+    std::fs::write(&settle, gate_box("settle", 0.3, gate, &format!("{glue}\n    {}\n    outputs: [Checkpoint()],", rule(0.0152)))).unwrap();
+    let (code, stderr) = flexdem(&["run", settle.to_str().unwrap(), "--out", dir.join("settled").to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let start = |radius: f64| {
+        let text = gate_box("release", 0.01, "", &format!("{glue}\n    {}\n    start_from: \"settled/checkpoints/step_000003000.checkpoint\",", rule(radius)))
+            // Two spheres of this scene, 25 mm apart, far from the pile.
+            .replace(
+                "seed: 5))]",
+                "seed: 5)),\n                 (name: \"pair\", material: \"rock\", layout: Lattice(radius: 0.01, origin: (0.45, 0.1, 0.05), spacing: (0.025, 0.025, 0.025), count: (2, 1, 1)))]",
+            );
+        let mut scene = Scene::from_str("release.ron", &text, &dir).unwrap_or_else(|e| panic!("{e}"));
+        scene.out_dir = dir.join(format!("release_{radius}"));
+        Simulation::new(&scene).unwrap()
+    };
+    let mut settled = Simulation::restart(&Scene::load(&settle).unwrap(), &flexdem::checkpoint::Checkpoint::read(&dir.join("settled/checkpoints/step_000003000.checkpoint")).unwrap()).unwrap();
+    let held = bonded(&mut settled);
+    let (pile, pair) = (300, (300, 301));
+
+    // The same rule: it bonded the pile at the settle's t = 0 and does not again; it bonds the new pair.
+    let mut same = start(0.0152);
+    let x: Vec<glam::DVec3> = same.particles().iter().map(|p| p.position).collect();
+    let rule_at = |radius: f64| flexdem::bond::auto_bond::AutoBond { materials: (0, 0), contact_radius: radius, kind: 0, at: 0.0 };
+    let now_touching = flexdem::bond::auto_bond::auto_bond_pairs(&rule_at(0.0152), &x[..pile], &[0; 300]);
+    let fresh = now_touching.iter().filter(|p| !held.contains(p)).count();
+    assert!(fresh > 50, "the settled pile touches in more pairs than it was glued in: {fresh} new of {}, {} glued", now_touching.len(), held.len());
+    same.run_steps(1, |_| {}).unwrap();
+    let mut expected = held.clone();
+    expected.insert(pair);
+    assert_eq!(bonded(&mut same), expected, "the loaded bonds and the new pair's, nothing more");
+
+    // Another rule (a larger contact radius): the loaded pile is bonded where it touches now.
+    let mut other = start(0.0153);
+    let x: Vec<glam::DVec3> = other.particles().iter().map(|p| p.position).collect();
+    other.run_steps(1, |_| {}).unwrap();
+    let mut expected = held.clone();
+    expected.extend(flexdem::bond::auto_bond::auto_bond_pairs(&rule_at(0.0153), &x, &[0; 302]));
+    assert!(expected.len() > held.len() + 50 && expected.contains(&pair));
+    assert_eq!(bonded(&mut other), expected, "settle, then bond: the rule bonds the settled pile");
+}

@@ -43,7 +43,7 @@ impl Default for BondRadius {
 
 /// Bonds every pair of particles of two materials whose contact radii overlap
 /// (|x_i − x_j| < 2 contact_radius) at time `at`, as EDEM's bond formation does.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AutoBondSpec {
     /// The two material names.

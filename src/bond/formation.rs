@@ -16,9 +16,14 @@ pub struct PendingAutoBonds {
     pub rules: Vec<AutoBond>,
     /// Bond types with their radius rules.
     pub types: ResolvedBondTypes,
+    /// Rules that had fired in the checkpoint this scene starts from (`start_from`), and how
+    /// many particles it holds: these rules skip pairs among those particles. Part of the
+    /// scene, not of the run state (every build sets it).
+    pub fired_before: (Vec<AutoBond>, u32),
 }
 
-/// Forms the bonds of every rule whose time has come (pairs already bonded are skipped).
+/// Forms the bonds of every rule whose time has come (pairs already bonded are skipped, and
+/// those a rule bonded before the checkpoint the scene starts from).
 pub fn form_auto_bonds(world: &mut World) {
     let time = world.resource::<Clock>().time;
     let due: Vec<AutoBond> = {
@@ -38,9 +43,12 @@ pub fn form_auto_bonds(world: &mut World) {
     let mat: Vec<u16> = rows.iter().map(|r| r.3).collect();
     let mut existing: FxHashSet<(u32, u32)> = world.query::<&Bond>().iter(world).map(|b| (b.i.min(b.j), b.i.max(b.j))).collect();
     let mut new_bonds = Vec::new();
+    let (fired_before, loaded) = world.resource::<PendingAutoBonds>().fired_before.clone();
     for rule in due {
+        // Pairs come smaller id first: both loaded when the larger one is.
+        let done = |b: u32| fired_before.contains(&rule) && b < loaded;
         for (a, b) in auto_bond_pairs(&rule, &x, &mat) {
-            if existing.insert((a, b)) {
+            if !done(b) && existing.insert((a, b)) {
                 new_bonds.push(types.bond(rule.kind, (a, rows[a as usize].2), (b, rows[b as usize].2), time));
             }
         }

@@ -44,6 +44,7 @@ pub struct BondPlugin {
     pending: Vec<(f64, Vec<Bond>)>,
     explicit: usize,
     bound: StepBound,
+    fired_before: (Vec<AutoBond>, u32),
 }
 
 impl BondPlugin {
@@ -62,7 +63,14 @@ impl BondPlugin {
         }
         let bound = bond_limit(batches.iter().flat_map(|b| &b.1), particles, auto_bonds, types);
         let pending = batches.into_iter().filter(|b| !b.1.is_empty()).collect();
-        Some(BondPlugin { types: types.clone(), auto_bonds: auto_bonds.to_vec(), pending, explicit, bound })
+        Some(BondPlugin { types: types.clone(), auto_bonds: auto_bonds.to_vec(), pending, explicit, bound, fired_before: (Vec::new(), 0) })
+    }
+
+    /// The rules (places in the list) that had fired in the checkpoint a scene starts from,
+    /// which holds `loaded` particles: they bond only pairs with a particle of this scene.
+    pub fn fired_before(mut self, rules: &[usize], loaded: u32) -> Self {
+        self.fired_before = (rules.iter().map(|&k| self.auto_bonds[k].clone()).collect(), loaded);
+        self
     }
 
     /// Some bond type has a finite strength.
@@ -105,7 +113,7 @@ impl Plugin for BondPlugin {
         // placed their particles).
         spawn_due_bonds(world);
         if !self.auto_bonds.is_empty() {
-            world.insert_resource(formation::PendingAutoBonds { rules: self.auto_bonds.clone(), types: self.types.clone() });
+            world.insert_resource(formation::PendingAutoBonds { rules: self.auto_bonds.clone(), types: self.types.clone(), fired_before: self.fired_before.clone() });
             let pending = |p: Res<formation::PendingAutoBonds>| !p.rules.is_empty();
             schedule.add_systems(formation::form_auto_bonds.run_if(pending).in_set(SpawnSystems::AutoBonds));
         }

@@ -83,6 +83,12 @@ fn restore(world: &mut World, saved: Vec<SavedParticle>) -> Result<(), String> {
     Ok(())
 }
 
+/// How many particles a checkpoint's sections hold.
+pub fn count(sections: &[(String, Vec<u8>)]) -> Result<u32, String> {
+    let bytes = sections.iter().find(|s| s.0 == "particles").ok_or("the checkpoint holds no particles")?;
+    Ok(crate::world::run_state::decode::<Vec<SavedParticle>>("particles", &bytes.1)?.len() as u32)
+}
+
 /// Declares the clock and the particles (first: the plugins' state refers to them).
 pub fn declare(state: &mut RunState) {
     state.resource::<Clock>("clock");

@@ -63,7 +63,15 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
     let penetration = PenetrationLimits { warning: s.solver.wall_penetration_warning, stop: s.solver.max_wall_penetration };
     let particles: Vec<_> = spawned.batches.iter().flat_map(|b| &b.particles).collect();
     let generated_bonds = spawned.batches.iter().map(|b| (b.start_time, b.bonds.clone())).collect();
-    let bonds = BondPlugin::resolve(&bond_types, &auto_bonds, generated_bonds, &particles);
+    let start_from = match &s.start_from {
+        Some(file) => Some(start_state(s, &base.join(file), src)?),
+        None => None,
+    };
+    let bonds = BondPlugin::resolve(&bond_types, &auto_bonds, generated_bonds, &particles)
+        .map(|b| match &start_from {
+            Some((_, fired, loaded)) => b.fired_before(fired, *loaded),
+            None => b,
+        });
     let breakage = BreakagePlugin::resolve(bonds.as_ref(), !s.outputs.is_empty());
     let loads = spawned
         .batches
@@ -131,10 +139,6 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
         _ => None,
     });
     let checkpoints = crate::checkpoint::plan(asked, !s.outputs.is_empty(), dt, steps, index.particles.count);
-    let start_from = match &s.start_from {
-        Some(file) => Some(Arc::new(start_state(s, &base.join(file), src)?)),
-        None => None,
-    };
     Ok(Scene {
         name: s.name.clone(),
         out_dir,
@@ -150,7 +154,7 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
         walls,
         spawn_times,
         checkpoints,
-        start_from,
+        start_from: start_from.map(|s| Arc::new(s.0)),
         plugins: plugins.0,
         warnings,
     })
@@ -221,8 +225,9 @@ fn choose_dt(solver: &Solver, rayleigh_dt: f64, binding: StepBound, src: &Source
 }
 
 /// The checkpoint a scene starts from, read and checked against the scenario (a located
-/// error names each difference that forbids it).
-fn start_state(s: &Scenario, path: &Path, src: &Source) -> Result<crate::checkpoint::Checkpoint, ScenarioError> {
+/// error names each difference that forbids it), with the auto-bonding rules that had fired
+/// in it and its particle count.
+fn start_state(s: &Scenario, path: &Path, src: &Source) -> Result<(crate::checkpoint::Checkpoint, Vec<usize>, u32), ScenarioError> {
     let at = [At::Field("start_from")];
     let checkpoint = crate::checkpoint::Checkpoint::read(path).map_err(|e| {
         src.error_in(&at, e).with_hint("run the scenario that writes this checkpoint first (its `Checkpoint` output; a shipped scene's header names that run), or give the path of one, relative to this file")
@@ -234,5 +239,7 @@ fn start_state(s: &Scenario, path: &Path, src: &Source) -> Result<crate::checkpo
             .error_in(&at, format!("this scene cannot start from {}:\n  {}", path.display(), differences.join("\n  ")))
             .with_hint("a scene started from a checkpoint keeps the materials, bond types and generators of the bodies it holds; walls, interactions, solver and later generators may change"));
     }
-    Ok(checkpoint)
+    let loaded = crate::checkpoint::particles::count(&checkpoint.sections).map_err(|e| src.error_in(&at, e))?;
+    let fired = super::restart::fired_rules(&saved, s, checkpoint.time, checkpoint.dt);
+    Ok((checkpoint, fired, loaded))
 }

@@ -89,6 +89,16 @@ fn started_generators(out: &mut Vec<String>, saved: &Scenario, new: &Scenario, t
     }
 }
 
+/// The auto-bonding rules of `new` (their places in its list) that the checkpoint's scenario
+/// has too, the same in every field, and that had fired by the checkpoint (time, dt): they
+/// have bonded the loaded particles already, so they bond only pairs with a new particle.
+/// Any other rule bonds as written, the loaded particles too ("settle, then bond").
+pub fn fired_rules(saved: &Scenario, new: &Scenario, time: f64, dt: f64) -> Vec<usize> {
+    // A rule fires in the first step that begins at or after its time, as a generator starts.
+    let fired = |at: f64| at <= time - 0.5 * dt;
+    (0..new.auto_bonds.len()).filter(|&k| saved.auto_bonds.iter().any(|r| *r == new.auto_bonds[k] && fired(r.at))).collect()
+}
+
 /// What keeps a scenario from starting at t = 0 from a checkpoint's bodies (`start_from`):
 /// the materials and bond types their particles and bonds refer to, and the generators that
 /// made them (at the same places, and first in spawn order: every other generator of the

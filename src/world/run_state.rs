@@ -66,7 +66,7 @@ fn encode<S: Serialize>(name: &str, value: &S) -> Result<Vec<u8>, String> {
     postcard::to_stdvec(value).map_err(|e| format!("cannot encode the state {name}: {e}"))
 }
 
-fn decode<S: DeserializeOwned>(name: &str, bytes: &[u8]) -> Result<S, String> {
+pub(crate) fn decode<S: DeserializeOwned>(name: &str, bytes: &[u8]) -> Result<S, String> {
     postcard::from_bytes(bytes).map_err(|e| format!("the checkpoint's state {name} does not decode ({e}): written by another version of flexdem?"))
 }
 
