@@ -81,7 +81,12 @@ fn an_impact_is_placed_at_the_step_the_ball_first_touches_the_floor() {
     assert_eq!(rows[0][2].parse::<f64>().unwrap(), happened.time);
 
     // The recording logs it under `events` at its time (the viewer's events tab).
-    let bytes = std::fs::read(dir.join("run.rrd")).unwrap();
+    assert_eq!(logged_events(&dir.join("run.rrd")), [(happened.time * 1e9).round() as i64], "one entry, at the impact's time");
+}
+
+/// The `sim_time` (ns) of every entry a recording holds under `events`.
+fn logged_events(rrd: &std::path::Path) -> Vec<i64> {
+    let bytes = std::fs::read(rrd).unwrap();
     let mut logged = Vec::new();
     for msg in DecoderApp::decode_eager(std::io::BufReader::new(&bytes[..])).unwrap() {
         let LogMsg::ArrowMsg(store, arrow) = msg.unwrap() else { continue };
@@ -91,7 +96,22 @@ fn an_impact_is_placed_at_the_step_the_ball_first_touches_the_floor() {
             logged.extend(times);
         }
     }
-    assert_eq!(logged, [(happened.time * 1e9).round() as i64], "one entry, at the impact's time");
+    logged
+}
+
+/// The break at step 1001 (t = σ_c / (S_n v) = 0.01 s, within a step) on a run's last step:
+/// the end of the run samples that step again, and the recording still logs it once.
+#[test]
+fn an_event_on_the_last_step_is_recorded_once() {
+    let dir = common::fresh_dir("events-last-step");
+    let mut scene = common::scene(&common::pull_scene(0.01001, "Rrd(file: \"run.rrd\", interval: 0.005), Particles(dir: \"dump\", events: [FirstBreak])"));
+    scene.out_dir = dir.clone();
+    let mut sim = Simulation::new(&scene).unwrap();
+    sim.run_steps(scene.step_count(), |_| {}).unwrap();
+    let happened = sim.world.resource::<EventLog>().happened(&EventSpec::FirstBreak).cloned().expect("the bond breaks");
+    assert_eq!(happened.step, scene.step_count(), "the break is on the last step");
+    sim.finish("pull").unwrap();
+    assert_eq!(logged_events(&dir.join("run.rrd")), [(happened.time * 1e9).round() as i64]);
 }
 
 /// A bond pulled apart at v = 0.01 m/s breaks in tension when S_n v t reaches σ_c, at
@@ -129,7 +149,7 @@ fn the_first_break_is_placed_at_the_step_the_bond_breaks() {
 fn the_run_tells_each_event_as_it_happens_and_at_its_end() {
     let dir = common::fresh_dir("events-cli");
     let file = dir.join("pull.ron");
-    std::fs::write(&file, common::pull_scene(0.02, "Particles(dir: \"dump\", events: [FirstBreak])")).unwrap();
+    std::fs::write(&file, common::pull_scene(0.02, "Particles(dir: \"dump\", events: [FirstBreak]), Checkpoint()")).unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_flexdem")).args(["run", file.to_str().unwrap(), "--out", dir.join("run").to_str().unwrap()]).output().unwrap();
     let (stderr, stdout) = (String::from_utf8_lossy(&out.stderr), String::from_utf8_lossy(&out.stdout));
     assert!(out.status.success(), "{stderr}");
@@ -139,7 +159,17 @@ fn the_run_tells_each_event_as_it_happens_and_at_its_end() {
     let after = stderr.find(" 55 %  t = ").unwrap();
     assert!(half < told && told < after, "{stderr}");
     // At the step of σ_c / (S_n v) = 0.01 s (within one step), to the step.
-    assert!(stdout.contains("first bond break: t = 0.010010 s (step 1001), bond 0–1") || stdout.contains("first bond break: t = 0.010000 s (step 1000), bond 0–1"), "{stdout}");
+    assert!(stdout.contains("first bond break: t = 0.010010 s (step 1001), bond 0–1"), "{stdout}");
+
+    // Stopped after the break and resumed: the second part does not tell it again as new,
+    // and its end still lists it.
+    let (part, _) = common::flexdem(&["run", file.to_str().unwrap(), "--out", dir.join("parts").to_str().unwrap(), "--until", "0.015"]);
+    assert_eq!(part, 0);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_flexdem")).args(["run", file.to_str().unwrap(), "--out", dir.join("parts").to_str().unwrap(), "--resume"]).output().unwrap();
+    let (stderr, stdout) = (String::from_utf8_lossy(&out.stderr), String::from_utf8_lossy(&out.stdout));
+    assert!(out.status.success(), "{stderr}");
+    assert!(!stderr.contains("event:"), "{stderr}");
+    assert!(stdout.contains("first bond break: t = 0.010010 s (step 1001), bond 0–1"), "{stdout}");
 }
 
 /// An event naming a group that does not exist, an impact without a structure and a first

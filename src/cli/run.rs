@@ -129,7 +129,9 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>, fro
     let segments: u64 = if bar.is_hidden() { 20 } else { 100 };
     let start = Instant::now();
     let mut result = Ok(());
+    // A continued run has told the events before its checkpoint already.
     let mut events_told = 0;
+    new_events(&sim, &mut events_told, scene.dt);
     for k in 1..=segments {
         let n = (k * total / segments).saturating_sub(sim.clock().step);
         if result.is_err() || n == 0 {
@@ -141,7 +143,7 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>, fro
                 bar.set_message(format!("{} / {} s", seconds(clock.time, end_time), seconds(end_time, end_time)));
             }
         });
-        for line in new_events(&sim, &mut events_told, end_time) {
+        for line in new_events(&sim, &mut events_told, scene.dt) {
             if bar.is_hidden() { eprintln!("{line}") } else { bar.println(line) }
         }
         if bar.is_hidden() && result.is_ok() {
@@ -207,7 +209,7 @@ pub fn run(scene: &Scene, scenario: &Path, chosen: bool, steps: Option<u64>, fro
     if let Some(log) = sim.world.get_resource::<flexdem::diagnostics::events::EventLog>() {
         for (event, happened) in log.list() {
             match happened {
-                Some(h) => println!("{}", event_line(event, h, clock.time)),
+                Some(h) => println!("{}", event_line(event, h, scene.dt)),
                 None => println!("{}: did not happen", flexdem::diagnostics::events::describe(event)),
             }
         }
@@ -239,20 +241,20 @@ fn progress_line(sim: &mut Simulation, first: u64, total: u64, end_time: f64, el
 }
 
 /// `impact of "debris" on "wall": t = 1.693942 s (step 49025), particle 5136 touches the wall
-/// "wall"`: six decimals (four digits in exponent form for runs under 0.01 s), as an event
-/// is placed to the step.
-fn event_line(event: &flexdem::diagnostics::config::EventSpec, h: &flexdem::diagnostics::events::Happened, end: f64) -> String {
-    let t = if end < 0.01 { format!("{:.4e}", h.time) } else { format!("{:.6}", h.time) };
-    format!("{}: t = {t} s (step {}), {}", flexdem::diagnostics::events::describe(event), h.step, h.cause)
+/// "wall"`: an event is placed to the step, so its time has the decimals that tell one step
+/// of `dt` from the next (six at least).
+fn event_line(event: &flexdem::diagnostics::config::EventSpec, h: &flexdem::diagnostics::events::Happened, dt: f64) -> String {
+    let decimals = ((-dt.log10()).ceil() as usize + 1).clamp(6, 15);
+    format!("{}: t = {:.decimals$} s (step {}), {}", flexdem::diagnostics::events::describe(event), h.time, h.step, h.cause)
 }
 
 /// The lines of the events that happened since the `told` first ones (in the order they
 /// happened), and `told` moved past them.
-fn new_events(sim: &Simulation, told: &mut usize, end: f64) -> Vec<String> {
+fn new_events(sim: &Simulation, told: &mut usize, dt: f64) -> Vec<String> {
     let Some(log) = sim.world.get_resource::<flexdem::diagnostics::events::EventLog>() else { return Vec::new() };
     let mut happened: Vec<_> = log.list().filter_map(|(e, h)| Some((e, h?))).collect();
     happened.sort_by_key(|(_, h)| h.step);
-    let lines: Vec<String> = happened[(*told).min(happened.len())..].iter().map(|(e, h)| format!("event: {}", event_line(e, h, end))).collect();
+    let lines: Vec<String> = happened[(*told).min(happened.len())..].iter().map(|(e, h)| format!("event: {}", event_line(e, h, dt))).collect();
     *told = happened.len();
     lines
 }

@@ -203,9 +203,10 @@ pub fn record_frame(world: &mut World) {
 }
 
 /// Logs the events that happened at this step under `events`, at the step's time: the
-/// impact or the break and its cause.
-pub fn record_events(clock: Res<Clock>, log: Option<Res<EventLog>>, recorder: Res<Recorder>, mut failure: ResMut<WriteFailure>) {
-    let Some(log) = log else { return };
+/// impact or the break and its cause. Not in a sampling pass: the end of a run samples the
+/// last step again, whose events are logged already.
+pub fn record_events(clock: Res<Clock>, log: Option<Res<EventLog>>, recorder: Res<Recorder>, sampling: Option<Res<SamplingOnly>>, mut failure: ResMut<WriteFailure>) {
+    let Some(log) = log.filter(|_| sampling.is_none()) else { return };
     for (event, happened) in log.list() {
         let Some(h) = happened.filter(|h| h.step == clock.step) else { continue };
         recorder.rec.set_time_sequence("step", clock.step as i64);
