@@ -72,8 +72,10 @@ fn the_energy_error_of_a_closed_elastic_box_is_second_order_in_dt() {
     let runs = runs(&dir, &["energy_error", "energy_error_at_end"]);
     assert_eq!(runs.len(), 5);
     let err: Vec<(f64, f64)> = runs.iter().map(|r| (r.dt, r.observables[0].unwrap())).collect();
-    for (dt, e) in &err {
-        println!("dt {dt:.3e}: largest |closure| {e:.3e}");
+    for (r, (dt, e)) in runs.iter().zip(&err) {
+        let end = r.observables[1].unwrap();
+        println!("dt {dt:.3e}: largest |closure| {e:.3e}, at the end {end:.3e}");
+        assert!(end.abs() <= *e, "the closure at the end is within the largest over the run");
     }
     let order = order_of_convergence(&err).unwrap();
     assert!((1.8..2.5).contains(&order), "observed order {order:.3}");
@@ -86,18 +88,19 @@ fn the_energy_error_of_a_closed_elastic_box_is_second_order_in_dt() {
 /// The axial chain (scenarios/verification/axial_chain.ron) against its exact discrete
 /// frequency, with steps from 5 % to 80 % of the bonds' bound: the error is velocity
 /// Verlet's alone, (2/Δt) asin(ω Δt/2) − ω, whose leading term is the relative
-/// (ω Δt)²/24 — second order. Each measured error is that closed form's to 1 % (measured: to 4 digits).
+/// (ω Δt)²/24 — second order. Each measured error, with its sign (Verlet's frequency is too
+/// high), is that closed form's to 0.1 %.
 #[test]
 fn the_bonded_chain_s_frequency_error_is_verlet_s_second_order_phase_error() {
     let dir = run_shipped("chain", "sweeps/axial_chain_dt.ron");
     let runs = runs(&dir, &["omega_1"]);
     assert_eq!(runs.len(), 5);
     let omega = 1830.5059771717317;
-    let err: Vec<(f64, f64)> = runs.iter().map(|r| (r.dt, (r.observables[0].unwrap() - omega).abs() / omega)).collect();
+    let err: Vec<(f64, f64)> = runs.iter().map(|r| (r.dt, (r.observables[0].unwrap() - omega) / omega)).collect();
     for (dt, e) in &err {
         let verlet = (2.0 / dt * (omega * dt / 2.0).asin() - omega) / omega;
-        println!("dt {dt:.3e}: ω₁ error {e:.3e}, Verlet's {verlet:.3e}");
-        assert!((e / verlet - 1.0).abs() < 0.01, "dt {dt:.3e}: error {e:.3e} against Verlet's {verlet:.3e}");
+        println!("dt {dt:.3e}: ω₁ error {e:+.6e}, Verlet's {verlet:+.6e} (ratio − 1: {:+.2e})", e / verlet - 1.0);
+        assert!((e / verlet - 1.0).abs() < 1e-3, "dt {dt:.3e}: error {e:.3e} against Verlet's {verlet:.3e}");
     }
     let order = order_of_convergence(&err).unwrap();
     assert!((1.9..2.1).contains(&order), "observed order {order:.3}");
@@ -105,9 +108,10 @@ fn the_bonded_chain_s_frequency_error_is_verlet_s_second_order_phase_error() {
 }
 
 /// The cantilever (scenarios/verification/cantilever.ron): its first bending frequency is
-/// Euler–Bernoulli's to the 3 % of tests/bonded_beams.rs at every stable step, and moves by
-/// less than 1e-5 between 5 % and 80 % of the bonds' bound (ω₁ Δt < 1e-3): the step is set
-/// by the fastest bond modes, the slow ones are converged at any stable step.
+/// Euler–Bernoulli's to 0.5 % at every stable step (measured −0.16 %: a chain of bonded
+/// spheres is not quite a slender beam), and moves by less than 1e-5 between 5 % and 80 %
+/// of the bonds' bound: Verlet's phase error at ω₁ Δt ≤ 1e-3 is below 1e-7, so what moves
+/// is the measure's (1 ms samples of a signal with higher modes in it).
 #[test]
 fn a_cantilever_s_first_frequency_does_not_depend_on_the_step() {
     let dir = run_shipped("cantilever", "sweeps/cantilever_dt.ron");
@@ -117,7 +121,7 @@ fn a_cantilever_s_first_frequency_does_not_depend_on_the_step() {
     let omega: Vec<f64> = runs.iter().map(|r| r.observables[0].unwrap()).collect();
     for (r, w) in runs.iter().zip(&omega) {
         println!("dt {:.3e}: ω₁ {w:.6} rad/s, beam theory {beam:.6} ({:+.3e})", r.dt, w / beam - 1.0);
-        assert!((w / beam - 1.0).abs() < 0.03, "dt {:.3e}: ω₁ {w} against beam theory {beam}", r.dt);
+        assert!((w / beam - 1.0).abs() < 0.005, "dt {:.3e}: ω₁ {w} against beam theory {beam}", r.dt);
     }
     let spread = (omega.iter().cloned().fold(f64::MIN, f64::max) - omega.iter().cloned().fold(f64::MAX, f64::min)) / beam;
     assert!(spread < 1e-5, "ω₁ moves by {spread:.2e} over the steps");

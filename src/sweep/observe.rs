@@ -89,8 +89,13 @@ fn integral(s: &[(f64, f64)]) -> f64 {
     s.windows(2).map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0)).sum()
 }
 
-/// See `Measure::Frequency`; `None` with less than one whole period.
+/// See `Measure::Frequency`; `None` with less than one whole period. Samples whose time does
+/// not follow the one before (a row written twice) are passed over: the interpolation
+/// divides by time differences.
 fn frequency(s: &[(f64, f64)]) -> Option<f64> {
+    let mut s = s.to_vec();
+    s.dedup_by(|b, a| b.0 <= a.0);
+    let s = &s[..];
     let span = s.last()?.0 - s[0].0;
     if span <= 0.0 {
         return None;
@@ -216,15 +221,30 @@ mod tests {
     }
 
     #[test]
-    fn a_frequency_is_found_from_whole_periods_to_the_sampling_s_fourth_order() {
-        // 3.7 periods of a shifted sine sampled 40 times a period: the time mean is off the
-        // centre, which would make half periods alternate; whole periods cancel it.
+    fn a_frequency_is_found_from_whole_periods_with_a_cubic_between_samples() {
+        // 3.7 periods of a shifted sine sampled about 10 and 20 times a period: the time mean
+        // is off the centre, which would make half periods alternate; whole periods cancel
+        // it. What is left is the cubic's error at the first and last crossings, fourth
+        // order in the sampling interval locally (measured here: 8.8e-6 and 8.2e-7, a ratio
+        // of 10.7, as the two crossings' errors partly cancel; a whole number of samples a
+        // period would cancel them exactly: every crossing would sit at the same place
+        // between its samples).
         let omega = 2.0 * std::f64::consts::PI * 1.3;
-        let s = sampled(|t| 0.2 + 1e-3 * (omega * t + 0.4).sin(), 0.0, 1.0 / (1.3 * 40.0), 3 * 40 + 28);
-        let measured = measure(&s, Measure::Frequency).unwrap();
-        assert!((measured / omega - 1.0).abs() < 1e-6, "{measured} vs {omega}");
+        let error = |per_period: f64| {
+            let s = sampled(|t| 0.2 + 1e-3 * (omega * t + 0.4).sin(), 0.0, 1.0 / (1.3 * per_period), (per_period * 3.7) as usize);
+            (measure(&s, Measure::Frequency).unwrap() / omega - 1.0).abs()
+        };
+        let (coarse, fine) = (error(10.37), error(20.74));
+        println!("relative error {coarse:.3e} at 10.37 samples a period, {fine:.3e} at 20.74");
+        assert!(fine < 1e-6, "{fine}");
+        assert!(coarse / fine > 8.0, "halving the interval gains more than a third order's 8: {}", coarse / fine);
         // Less than one period: undefined.
-        assert_eq!(measure(&s[..30], Measure::Frequency), None);
+        let s = sampled(|t| (omega * t).sin(), 0.0, 1.0 / (1.3 * 40.0), 30);
+        assert_eq!(measure(&s, Measure::Frequency), None);
+        // A row written twice is passed over.
+        let mut twice = sampled(|t| (omega * t).sin(), 0.0, 1.0 / (1.3 * 40.0), 148);
+        twice.insert(50, twice[50]);
+        assert!((measure(&twice, Measure::Frequency).unwrap() / omega - 1.0).abs() < 1e-6);
     }
 
     #[test]
