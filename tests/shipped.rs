@@ -30,6 +30,13 @@ fn every_shipped_scenario_resolves() {
             let text = std::fs::read_to_string(f).unwrap();
             let settling = text.lines().find(|l| l.contains("flexdem run") && l.contains("_settle.ron") || l.contains("Run first"));
             assert!(settling.is_some(), "{}: the header names the run that writes {from}", f.display());
+            // `runs/<settle scene>/checkpoints/step_<N>.checkpoint`: that shipped scene's last step is N.
+            let path = Path::new(from);
+            let settle_name = path.parent().and_then(Path::parent).and_then(Path::file_name).unwrap().to_str().unwrap();
+            let step: u64 = path.file_stem().unwrap().to_str().unwrap().strip_prefix("step_").unwrap().parse().unwrap();
+            let settle = files.iter().find(|g| flexdem::scenario::load_file(g).is_ok_and(|(s, _)| s.name == settle_name));
+            let settle = settle.unwrap_or_else(|| panic!("{}: no shipped scenario is named {settle_name}", f.display()));
+            assert_eq!(flexdem::Scene::load(settle).unwrap().step_count(), step, "{}: {} ends at another step", f.display(), settle.display());
             if !checkpoint.exists() {
                 flexdem::Scene::load_edited(f, |s| s.start_from = None).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
                 continue;
