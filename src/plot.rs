@@ -55,10 +55,17 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Tick label: plain for moderate magnitudes, scientific otherwise.
+/// Tick label: plain for moderate magnitudes, scientific otherwise; a tick at zero that a
+/// sum of steps left at −2.8e-17 reads 0.
 fn tick(v: &f64) -> String {
     let a = v.abs();
-    if a != 0.0 && !(1e-2..1e5).contains(&a) { format!("{v:.2e}") } else { format!("{}", (v * 1e4).round() / 1e4) }
+    if a < 1e-12 {
+        "0".to_owned()
+    } else if !(1e-3..1e5).contains(&a) {
+        format!("{v:.2e}")
+    } else {
+        format!("{}", (v * 1e6).round() / 1e6)
+    }
 }
 
 /// Writes a 900 × 560 PNG with the curves; the error says which file could not be written.
@@ -189,4 +196,13 @@ fn render<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, tit
             .map_err(|e| fail(&e))?;
     }
     root.present().map_err(|e| fail(&e))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn tick_labels_are_plain_for_moderate_values_and_zero_for_rounding_noise() {
+        let labels: Vec<String> = [-2.7755575615628914e-17, 0.005, 0.00125, 0.45, 12500.0, 2.5e5, 4e-4].iter().map(super::tick).collect();
+        assert_eq!(labels, ["0", "0.005", "0.00125", "0.45", "12500", "2.50e5", "4.00e-4"]);
+    }
 }

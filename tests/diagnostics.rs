@@ -276,23 +276,46 @@ fn plot_command_compares_runs() {
     assert!(err.contains("does not exist") && err.contains("no-such-folder"), "{err}");
 }
 
-/// `Plots` draws the curves, not the event times (nor coordinates, `Column::is_curve`): a
-/// ball dropped on a floor gets a plot of its kinetic energy but none of its impact time (a
-/// constant once it has hit). Before, every column had a PNG.
+/// `Plots` draws one figure per quantity that changes: a ball dropped on a floor gets its
+/// energy (the translational kinetic energy; the rotational one stays 0 and is left out),
+/// the wall contacts and the total translational energy, but no figure of its impact time (an
+/// event time), nor of the particle contacts (0 throughout). Listed series are drawn
+/// instead, and a series that is not a column is refused by name. Before, every column had
+/// a PNG, the constants and the event times too.
 #[test]
-fn plots_leave_out_event_times_and_coordinates() {
-    let (mut sim, dir) = run(
-        "plots-curves",
-        &format!(
+fn plots_draw_the_quantities_that_change_and_leave_out_event_times_and_constants() {
+    let scene = |plots: &str| {
+        format!(
             "(name: \"drop\", solver: (dt: Fixed(1e-5), duration: 0.05, gravity: (0, 0, -9.81)), {ROCK},
               generators: [(name: \"ball\", material: \"rock\", layout: List([(position: (0, 0, 0.105), radius: 0.1)]))],
               walls: [(name: \"floor\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))],
-              outputs: [Csv(file: \"s.csv\", interval: 0.005, series: [Kinetic(group: \"ball\", impact: [\"floor\"])]), Plots(dir: \"plots\")])"
-        ),
-    );
-    sim.finish("drop").unwrap();
-    let plots = dir.join("plots");
-    assert!(plots.join("ball_kinetic_translational.png").exists());
+              outputs: [Csv(file: \"s.csv\", interval: 0.005, series: [Kinetic(group: \"ball\", impact: [\"floor\"])]), {plots}])"
+        )
+    };
+    let pngs = |dir: &std::path::Path| {
+        let mut names: Vec<String> = std::fs::read_dir(dir.join("plots")).unwrap().map(|f| f.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        names.sort();
+        names
+    };
+    let (mut sim, dir) = run("plots-curves", &scene("Plots(dir: \"plots\")"));
     assert!(series(&sim, "ball_impact_time_s").iter().any(|p| p.1.is_finite()), "the ball hits the floor");
-    assert!(!plots.join("ball_impact_time.png").exists(), "no plot of an event time");
+    assert!(series(&sim, "contacts").iter().all(|p| p.1 == 0.0) && series(&sim, "ball_kinetic_rotational_J").iter().all(|p| p.1 == 0.0));
+    let written = sim.finish("drop").unwrap();
+    let names = pngs(&dir);
+    println!("{names:?}");
+    assert_eq!(names, ["ball_W_k.png", "ball_kinetic_translational_J.png", "kinetic_translational_J.png", "wall_contacts.png"]);
+    assert!(written.contains(&dir.join("plots/ball_kinetic_translational_J.png")));
+
+    let (mut sim, dir) = run("plots-listed", &scene("Plots(dir: \"plots\", series: [\"ball_kinetic_translational_J\", \"ball_kinetic_rotational_J\"])"));
+    sim.finish("drop").unwrap();
+    assert_eq!(pngs(&dir), ["ball_energy_J.png"], "one figure, both listed columns on it");
+
+    let mut refused = common::scene(&scene("Plots(dir: \"plots\", series: [\"ball_speed\"])"));
+    refused.out_dir = std::env::temp_dir().join("flexdem-diagnostics-plots-refused");
+    let error = Simulation::new(&refused).err().expect("refused");
+    assert!(error.contains("Plots: series: \"ball_speed\" is not a column") && error.contains("ball_kinetic_translational_J"), "{error}");
+    let mut refused = common::scene(&scene("Plots(dir: \"plots\", series: [\"ball_impact_time_s\"])"));
+    refused.out_dir = std::env::temp_dir().join("flexdem-diagnostics-plots-refused");
+    let error = Simulation::new(&refused).err().expect("refused");
+    assert!(error.contains("is an event time or a coordinate"), "{error}");
 }

@@ -87,7 +87,10 @@ fn assert_complete_outputs(stderr: &str, out: &Path) {
     assert!((last - stopped).abs() <= 1e-6 * stopped, "the last row is the state it stopped in: {last} vs {stopped}");
     let summary = std::fs::read_to_string(out.join("series.summary.ron")).unwrap();
     assert!(summary.contains(&format!("samples: {},", csv.rows.len())), "{summary}");
-    let png = std::fs::read(out.join("plots/kinetic_translational.png")).unwrap();
+    // The kinetic energy's figure (both energies once the balls roll on the floor, the
+    // translational alone before: where the run stopped decides).
+    let figure = ["kinetic_energy_J.png", "kinetic_translational_J.png"].map(|f| out.join("plots").join(f)).into_iter().find(|f| f.exists());
+    let png = std::fs::read(figure.expect("a figure of the kinetic energy")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
     assert_eq!(recorded_frames(&out.join("run.rrd")), csv.rows.len(), "one frame per row");
     for file in ["series.csv", "series.summary.ron", "run.rrd"] {

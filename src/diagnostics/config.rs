@@ -30,11 +30,17 @@ pub enum OutputSpec {
         #[serde(default)]
         means: Vec<MeanSpec>,
     },
-    /// One PNG plot per series column that reads as a curve (not event times or coordinates;
-    /// needs a `Csv` output), written at the end of the run.
+    /// PNG figures of the series (needs a `Csv` output), written at the end of the run: one
+    /// per quantity, the columns sharing a prefix and a unit on the same axes
+    /// (`src/diagnostics/figures.rs`), the structures' forces first. By default every
+    /// quantity that changes during the run (not event times, coordinates or constants);
+    /// `series` lists the columns to draw instead.
     Plots {
         /// Folder inside the run folder.
         dir: String,
+        /// Column headers as in the CSV (`"net_normal_force_N"`); empty: the default.
+        #[serde(default)]
+        series: Vec<String>,
     },
     /// Per-particle state at chosen times, for ParaView and Python (`src/dump`): in `dir`,
     /// per frame `particles_<step>.vtp` (VTK point data) and `particles_<step>.csv`, the

@@ -11,6 +11,7 @@ pub mod kinetic;
 pub mod approach;
 pub mod dead_zone;
 pub mod events;
+pub mod figures;
 pub mod front;
 pub mod ledger;
 pub mod means;
@@ -361,7 +362,7 @@ pub struct DiagnosticsPlugin {
     span: Option<(String, String)>,
     series: Vec<SeriesSpec>,
     means: Vec<means::MeanSpec>,
-    plot_dir: Option<PathBuf>,
+    plots: Option<(PathBuf, Vec<String>)>,
     bonds: bool,
 }
 
@@ -373,11 +374,11 @@ impl DiagnosticsPlugin {
             OutputSpec::Csv { file, interval, span, series, means } => Some((file, *interval, span, series, means)),
             _ => None,
         })?;
-        let plot_dir = outputs.iter().find_map(|o| match o {
-            OutputSpec::Plots { dir } => Some(PathBuf::from(dir)),
+        let plots = outputs.iter().find_map(|o| match o {
+            OutputSpec::Plots { dir, series } => Some((PathBuf::from(dir), series.clone())),
             _ => None,
         });
-        Some(DiagnosticsPlugin { file: PathBuf::from(file), interval, span: span.clone(), series: series.clone(), means: means.clone(), plot_dir, bonds })
+        Some(DiagnosticsPlugin { file: PathBuf::from(file), interval, span: span.clone(), series: series.clone(), means: means.clone(), plots, bonds })
     }
 
     /// The energy ledger is among the series.
@@ -411,7 +412,6 @@ impl Plugin for DiagnosticsPlugin {
         }
         diagnostics.extend(ctx.plugins.iter().flat_map(|p| p.series()));
         let mut table = SeriesTable::new(ctx.out_dir.join(&self.file), (self.interval / ctx.dt).round() as u64);
-        table.plot_dir = self.plot_dir.as_ref().map(|dir| ctx.out_dir.join(dir));
         let mut placed = Vec::new();
         for d in diagnostics {
             let columns = d.columns();
@@ -422,6 +422,9 @@ impl Plugin for DiagnosticsPlugin {
             placed.push((table.add_columns(columns), count, d));
         }
         let means = means::TimeMeans::new(&self.means, &mut table, self.interval)?;
+        if let Some((dir, listed)) = &self.plots {
+            table.plots = Some(series::Plots::new(ctx.out_dir.join(dir), listed, &table.columns)?);
+        }
         let sources: Vec<usize> = means.sources().collect();
         let count = placed.len();
         let mut boxed = SeriesSources(Vec::new());

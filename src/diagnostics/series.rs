@@ -80,8 +80,32 @@ pub struct SeriesTable {
     csv: PathBuf,
     /// The files, once [`SeriesTable::open`] created them.
     files: Option<OpenFiles>,
-    /// Folder for PNG plots, if asked for.
-    pub plot_dir: Option<PathBuf>,
+    /// The figures asked for, if any.
+    pub plots: Option<Plots>,
+}
+
+/// The `Plots` output: its folder and the columns listed (indices into the table's columns;
+/// empty: every quantity that changes).
+pub struct Plots {
+    dir: PathBuf,
+    listed: Vec<usize>,
+}
+
+impl Plots {
+    /// The folder and the listed column headers, checked against the table's columns.
+    pub fn new(dir: PathBuf, listed: &[String], columns: &[Column]) -> Result<Self, String> {
+        let find = |h: &String| -> Result<usize, String> {
+            let k = columns.iter().skip(1).position(|c| c.header() == *h).map(|k| k + 1).ok_or_else(|| {
+                let all: Vec<String> = columns.iter().skip(1).filter(|c| c.is_curve()).map(Column::header).collect();
+                format!("outputs: Plots: series: \"{h}\" is not a column of this run's series; those that can be drawn are: {}", all.join(", "))
+            })?;
+            if !columns[k].is_curve() {
+                return Err(format!("outputs: Plots: series: \"{h}\" is an event time or a coordinate: the CSV has it, but as a curve it says nothing"));
+            }
+            Ok(k)
+        };
+        Ok(Plots { dir, listed: listed.iter().map(find).collect::<Result<_, _>>()? })
+    }
 }
 
 /// The CSV and the summary file of a table whose outputs are open.
@@ -148,7 +172,7 @@ impl SeriesTable {
             sampled_step: None,
             csv,
             files: None,
-            plot_dir: None,
+            plots: None,
         }
     }
 
@@ -173,8 +197,8 @@ impl SeriesTable {
         }
         let summary_path = self.summary_path();
         let summary = File::create(&summary_path).map_err(|e| cannot("create", &summary_path, e))?;
-        if let Some(dir) = &self.plot_dir {
-            std::fs::create_dir_all(dir).map_err(|e| cannot("create the plot folder", dir, e))?;
+        if let Some(plots) = &self.plots {
+            std::fs::create_dir_all(&plots.dir).map_err(|e| cannot("create the plot folder", &plots.dir, e))?;
         }
         self.files = Some(OpenFiles { csv, summary: Some(summary) });
         Ok(())
@@ -276,18 +300,40 @@ impl SeriesTable {
         let path = self.summary_path();
         summary_file.write_all((text + "\n").as_bytes()).map_err(|e| cannot("write", &path, e))?;
         written.push(path);
-        if let Some(dir) = &self.plot_dir {
-            for (c, col) in self.columns.iter().enumerate().skip(1).filter(|(_, col)| col.is_curve()) {
-                let file: String = col.name.chars().map(|c| if c.is_alphanumeric() || c == '_' || c == '-' { c } else { '_' }).collect();
-                let path = dir.join(format!("{file}.png"));
-                let y = if col.unit.is_empty() { col.name.clone() } else { format!("{} ({})", col.name, col.unit) };
+        if let Some(plots) = &self.plots {
+            for figure in self.figures(plots) {
+                let columns = &figure.columns;
+                let path = plots.dir.join(format!("{}.png", super::figures::file_stem(&figure.title)));
                 // NaN marks "not yet defined" (W_k before impact): left out of the curve.
-                let points = self.series(c).into_iter().filter(|p| p.1.is_finite()).collect();
-                let curve = crate::plot::Curve { label: "", points };
-                crate::plot::line_plot(&path, &format!("{scenario}: {}", col.name), "time (s)", &y, &[curve])?;
+                let curves: Vec<crate::plot::Curve> = columns
+                    .iter()
+                    .map(|&c| crate::plot::Curve { label: if columns.len() > 1 { &self.columns[c].name } else { "" }, points: self.series(c).into_iter().filter(|p| p.1.is_finite()).collect() })
+                    .collect();
+                crate::plot::line_plot(&path, &format!("{scenario}: {}", figure.title), "time (s)", &figure.y_label, &curves)?;
                 written.push(path);
             }
         }
         Ok(written)
+    }
+
+    /// The figures to draw, their columns as indices into the table: those of the listed
+    /// columns, or of every column whose finite values are not all the same.
+    fn figures(&self, plots: &Plots) -> Vec<super::figures::Figure> {
+        let chosen: Vec<usize> = if plots.listed.is_empty() {
+            (1..self.columns.len())
+                .filter(|&c| {
+                    let mut values = self.rows.iter().map(|r| r[c]).filter(|v| v.is_finite());
+                    values.next().is_some_and(|first| values.any(|v| v != first))
+                })
+                .collect()
+        } else {
+            plots.listed.clone()
+        };
+        let columns: Vec<Column> = chosen.iter().map(|&c| self.columns[c].clone()).collect();
+        let mut figures = super::figures::figures(&columns);
+        for f in &mut figures {
+            f.columns = f.columns.iter().map(|&k| chosen[k]).collect();
+        }
+        figures
     }
 }

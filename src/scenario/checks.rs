@@ -91,7 +91,7 @@ fn check_outputs(outputs: &[OutputSpec], src: &Source) -> Result<(), ScenarioErr
     for (o, output) in outputs.iter().enumerate() {
         let (kind, path, field) = match output {
             OutputSpec::Csv { file, .. } => ("Csv", file, "file"),
-            OutputSpec::Plots { dir } => ("Plots", dir, "dir"),
+            OutputSpec::Plots { dir, .. } => ("Plots", dir, "dir"),
             OutputSpec::Rrd { file, .. } => ("Rrd", file, "file"),
             OutputSpec::Particles { dir, .. } => ("Particles", dir, "dir"),
             OutputSpec::Bonds { dir, .. } => ("Bonds", dir, "dir"),
