@@ -17,6 +17,8 @@ pub struct Figure {
     pub y_label: String,
     /// The columns, by index into the list the figures were made from.
     pub columns: Vec<usize>,
+    /// Each column's legend entry (`Cab5`, `kinetic translational`; empty alone).
+    pub labels: Vec<String>,
 }
 
 /// (words for the quantity, unit shown) of a column; `None` for a column without a unit.
@@ -67,24 +69,49 @@ fn name_with_unit(c: &Column) -> String {
     if c.unit.is_empty() { words(&c.name) } else { format!("{} ({})", words(&c.name), c.unit) }
 }
 
-/// The figures of the `columns` that read as curves, grouped by title in order of first
-/// appearance, then ranked: structure forces, tensions, the rest.
+/// The figures of the `columns` that read as curves, in order of first appearance, then
+/// ranked: structure forces, tensions, the rest. A quantity that three or more structures
+/// have (`Cab1_max_tension` … `Cab6_max_tension`, `mesh_max_tension`) gets one figure with
+/// a curve each, as the study's figures compare them; other columns share a figure with
+/// those of their prefix and unit.
 pub fn figures(columns: &[Column]) -> Vec<Figure> {
-    let mut out: Vec<Figure> = Vec::new();
-    for (k, c) in columns.iter().enumerate().filter(|(_, c)| c.is_curve()) {
-        let title = group_title(c);
-        match out.iter_mut().find(|f| f.title == title) {
-            Some(f) => f.columns.push(k),
-            None => {
-                let y_label = match quantity(c) {
-                    None => words(&c.name),
-                    Some(("", unit)) => format!("({unit})"),
-                    Some((what, unit)) => format!("{what} ({unit})"),
-                };
-                out.push(Figure { title, y_label, columns: vec![k] });
+    let split = |c: &Column| -> (String, String) {
+        match c.name.split_once('_') {
+            Some((p, s)) => (p.to_owned(), s.to_owned()),
+            None => (c.name.clone(), String::new()),
+        }
+    };
+    let curves: Vec<usize> = (0..columns.len()).filter(|&k| columns[k].is_curve()).collect();
+    let shared = |suffix: &str, unit: &str| {
+        let prefixes: std::collections::BTreeSet<String> = curves.iter().filter(|&&k| columns[k].unit == unit).map(|&k| split(&columns[k])).filter(|(_, s)| s == suffix).map(|(p, _)| p).collect();
+        !suffix.is_empty() && prefixes.len() >= 3
+    };
+    // (shared by structures, figure): a structures' figure and a prefix's never merge.
+    let mut out: Vec<(bool, Figure)> = Vec::new();
+    for &k in &curves {
+        let c = &columns[k];
+        let (prefix, suffix) = split(c);
+        let across = shared(&suffix, c.unit);
+        let (title, y_label, label) = if across {
+            let named = name_with_unit(&Column::new(suffix.clone(), c.unit));
+            (named.clone(), named, prefix)
+        } else {
+            let y_label = match quantity(c) {
+                None => words(&c.name),
+                Some(("", unit)) => format!("({unit})"),
+                Some((what, unit)) => format!("{what} ({unit})"),
+            };
+            (group_title(c), y_label, if suffix.is_empty() { c.name.clone() } else { words(&suffix) })
+        };
+        match out.iter_mut().find(|(a, f)| *a == across && f.title == title) {
+            Some((_, f)) => {
+                f.columns.push(k);
+                f.labels.push(label);
             }
+            None => out.push((across, Figure { title, y_label, columns: vec![k], labels: vec![label] })),
         }
     }
+    let mut out: Vec<Figure> = out.into_iter().map(|(_, f)| f).collect();
     let rank = |f: &Figure| {
         let headers: Vec<String> = f.columns.iter().map(|&k| columns[k].header()).collect();
         if headers.iter().any(|h| h.contains("_normal_force")) {
@@ -96,9 +123,10 @@ pub fn figures(columns: &[Column]) -> Vec<Figure> {
         }
     };
     out.sort_by_key(rank);
-    // A figure of one column says which it is (several get a legend).
+    // A figure of one column says which it is, and needs no legend.
     for f in out.iter_mut().filter(|f| f.columns.len() == 1) {
         (f.title, f.y_label) = (name_with_unit(&columns[f.columns[0]]), name_with_unit(&columns[f.columns[0]]));
+        f.labels = vec![String::new()];
     }
     out
 }
@@ -146,5 +174,14 @@ mod tests {
         assert_eq!(figures(&[Column::new("wall_contacts", "")])[0].title, "wall contacts");
         assert_eq!(file_stem(&g[6].title), "net_loaded_area_m2");
         assert_eq!(file_stem("debris speed (m/s)"), "debris_speed_m_s");
+        assert_eq!(g[2].labels, ["kinetic translational", "kinetic rotational"]);
+        // A quantity of three structures or more: one figure, a curve each.
+        let mut cables: Vec<Column> = (1..=3).flat_map(|k| [Column::new(format!("Cab{k}_max_tension"), "N"), Column::new(format!("Cab{k}_midpoint_deflection"), "m")]).collect();
+        cables.push(Column::new("mesh_max_tension", "N"));
+        cables.push(Column::new("max_bond_tension", "N"));
+        let g = figures(&cables);
+        let titles: Vec<&str> = g.iter().map(|f| f.title.as_str()).collect();
+        assert_eq!(titles, ["max tension (N)", "midpoint deflection (m)", "max bond tension (N)"]);
+        assert_eq!((g[0].columns.as_slice(), g[0].labels.join(" ")), ([0, 2, 4, 6].as_slice(), "Cab1 Cab2 Cab3 mesh".to_owned()));
     }
 }

@@ -307,7 +307,8 @@ impl SeriesTable {
                 // NaN marks "not yet defined" (W_k before impact): left out of the curve.
                 let curves: Vec<crate::plot::Curve> = columns
                     .iter()
-                    .map(|&c| crate::plot::Curve { label: if columns.len() > 1 { &self.columns[c].name } else { "" }, points: self.series(c).into_iter().filter(|p| p.1.is_finite()).collect() })
+                    .zip(&figure.labels)
+                    .map(|(&c, label)| crate::plot::Curve { label, points: self.series(c).into_iter().filter(|p| p.1.is_finite()).collect() })
                     .collect();
                 crate::plot::line_plot(&path, &format!("{scenario}: {}", figure.title), "time (s)", &figure.y_label, &curves)?;
                 written.push(path);
