@@ -193,6 +193,9 @@ impl Simulation {
             ));
         }
         let mut sim = Self::build(scene)?;
+        if let Some(file) = &checkpoint.file {
+            sim.world.insert_resource(crate::world::run_state::ContinuedFrom(file.clone()));
+        }
         let this = crate::checkpoint::this_flexdem();
         sim.state.restore(&mut sim.world, &checkpoint.sections).map_err(|e| {
             if checkpoint.written_by == this { e } else { format!("{e} (the checkpoint was written by {}, this is {this})", checkpoint.written_by) }

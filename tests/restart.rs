@@ -74,6 +74,28 @@ fn a_run_continued_from_its_checkpoint_ends_bit_for_bit_as_the_straight_run() {
     assert!(times.iter().any(|t| *t < 0.2) && times.iter().any(|t| *t > 0.2), "breaks at {times:?}");
     let state = flexdem::checkpoint::Checkpoint::read(&checkpoint_of(&straight)).unwrap();
     assert!(state.sections.iter().any(|s| s.0 == "bond.bonds") && state.sections.iter().any(|s| s.0 == "wall.offsets"));
+    // The continuation's dump collection lists every frame of the straight run: those
+    // before the checkpoint where the first part wrote them, by a relative path.
+    let frames = |run: &str| {
+        let dump = Path::new(run).join("dump");
+        let text = std::fs::read_to_string(dump.join("particles.pvd")).unwrap();
+        let entries: Vec<(String, String)> = text
+            .lines()
+            .filter(|l| l.contains("<DataSet"))
+            .map(|l| {
+                let attr = |name: &str| l.split(&format!("{name}=\"")).nth(1).unwrap().split('"').next().unwrap().to_owned();
+                (attr("timestep"), attr("file"))
+            })
+            .collect();
+        for (_, file) in &entries {
+            assert!(dump.join(file).exists(), "{run}: {file} is listed but not there");
+        }
+        entries
+    };
+    let (all, continued) = (frames(&straight), frames(&second));
+    println!("{continued:?}");
+    assert_eq!(all.iter().map(|e| &e.0).collect::<Vec<_>>(), continued.iter().map(|e| &e.0).collect::<Vec<_>>(), "the same frames at the same times");
+    assert!(continued.iter().any(|e| e.1.starts_with("../../first/dump/particles_")), "{continued:?}");
 }
 
 #[test]

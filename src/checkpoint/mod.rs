@@ -40,13 +40,17 @@ pub struct Checkpoint {
     pub dt: f64,
     /// The encoded run state, by name.
     pub sections: Vec<(String, Vec<u8>)>,
+    /// The file it was read from (not in the file): a continued run's outputs find the
+    /// first part's files by it.
+    #[serde(skip)]
+    pub file: Option<PathBuf>,
 }
 
 impl Checkpoint {
     /// A checkpoint of the given state.
     pub fn new(scenario: &str, step: u64, time: f64, dt: f64, sections: Vec<(String, Vec<u8>)>) -> Self {
         let written_by = this_flexdem();
-        Checkpoint { magic: MAGIC.to_owned(), format: FORMAT, written_by, scenario: scenario.to_owned(), step, time, dt, sections }
+        Checkpoint { magic: MAGIC.to_owned(), format: FORMAT, written_by, scenario: scenario.to_owned(), step, time, dt, sections, file: None }
     }
 
     /// Writes the file whole or not at all (a temporary file renamed into place), so a crash
@@ -69,7 +73,8 @@ impl Checkpoint {
         if head.1 != FORMAT {
             return Err(format!("{} is a checkpoint of format {}, this flexdem reads format {FORMAT}: run the scene that wrote it again, or continue it with the flexdem that wrote it", path.display(), head.1));
         }
-        postcard::from_bytes(&bytes).map_err(|e| format!("the checkpoint {} is damaged ({e}): it was cut short or changed", path.display()))
+        let checkpoint: Checkpoint = postcard::from_bytes(&bytes).map_err(|e| format!("the checkpoint {} is damaged ({e}): it was cut short or changed", path.display()))?;
+        Ok(Checkpoint { file: Some(path.to_owned()), ..checkpoint })
     }
 }
 

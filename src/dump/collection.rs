@@ -7,6 +7,16 @@
 
 use std::path::Path;
 
+/// `target` as a path from the folder `base` (`../first/dump/particles_000000100.vtp`),
+/// `/`-separated as ParaView reads it on every system; `None` if either cannot be resolved.
+fn relative(target: &Path, base: &Path) -> Option<String> {
+    let (target, base) = (target.canonicalize().ok()?, base.canonicalize().ok()?);
+    let common = target.components().zip(base.components()).take_while(|(a, b)| a == b).count();
+    let up = base.components().count() - common;
+    let down: Vec<String> = target.components().skip(common).map(|c| c.as_os_str().to_string_lossy().into_owned()).collect();
+    Some(std::iter::repeat_n("..".to_owned(), up).chain(down).collect::<Vec<_>>().join("/"))
+}
+
 /// One data set of a frame: its part number and file name (relative to the `.pvd`).
 pub struct Part<'a> {
     /// Part (block) number within the frame.
@@ -29,10 +39,24 @@ impl Collection {
         }
     }
 
-    /// Keeps the entries whose file is in `dir` (a continued run lists the frames before
-    /// its checkpoint only where they are, i.e. when it continues in the same folder).
-    pub fn keep_present(&mut self, dir: &Path) {
-        self.entries.retain(|(_, _, file)| dir.join(file).exists());
+    /// A continued run's collection, for its dump folder `dir`: the frames before its
+    /// checkpoint are listed where they are, in `dir` (it continues in the same folder) or
+    /// else in `first`, the first part's dump folder, by a path relative to `dir`; frames
+    /// found in neither are left out.
+    pub fn relink(&mut self, dir: &Path, first: Option<&Path>) {
+        self.entries.retain_mut(|(_, _, file)| {
+            if dir.join(&*file).exists() {
+                return true;
+            }
+            let Some(found) = first.map(|f| f.join(&*file)).filter(|f| f.exists()) else { return false };
+            match relative(&found, dir) {
+                Some(path) => {
+                    *file = path;
+                    true
+                }
+                None => false,
+            }
+        });
     }
 
     /// Whether some entry names `file`.

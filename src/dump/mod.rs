@@ -118,6 +118,8 @@ impl DumpPlugin {
 struct OpenDump {
     kind: DumpKind,
     dir: PathBuf,
+    /// The folder as the scenario names it, inside the run folder.
+    name: PathBuf,
     frames: FrameSteps,
     /// Events that write a frame at their step.
     events: Vec<EventSpec>,
@@ -210,18 +212,22 @@ fn saved_dumps(dumps: &Dumps) -> SavedDumps {
     dumps.open.iter().map(|d| (d.collection.clone(), d.last)).collect()
 }
 
-/// The collections of a checkpoint, reduced to the frames present in the new run's folders.
+/// The collections of a checkpoint (`open_outputs` finds where their frames are).
 fn restore_dumps(dumps: &mut Dumps, saved: SavedDumps) -> Result<(), String> {
     if saved.len() != dumps.open.len() {
         return Err("the checkpoint's dumps differ from this scene's: a continued run keeps its Particles and Bonds outputs".to_owned());
     }
-    for (d, (mut collection, last)) in dumps.open.iter_mut().zip(saved) {
-        collection.keep_present(&d.dir);
+    for (d, (collection, last)) in dumps.open.iter_mut().zip(saved) {
         (d.collection, d.last) = (collection, last);
     }
-    // The static walls' file, written with the first frame: again unless it is there.
-    dumps.walls_written = dumps.open.iter().any(|d| d.kind == DumpKind::Particles && d.collection.names("walls.vtp"));
     Ok(())
+}
+
+/// The first part's dump folder named `name`, for a run continued from the checkpoint
+/// `file`: in the run folder that holds the checkpoint folder (`<run>/checkpoints/` by
+/// default; a `Checkpoint(dir)` may nest it deeper).
+fn first_part_dir(file: &Path, name: &Path) -> Option<PathBuf> {
+    file.ancestors().skip(2).take(4).map(|run| run.join(name)).find(|dir| dir.is_dir())
 }
 
 impl Plugin for DumpPlugin {
@@ -257,6 +263,7 @@ impl Plugin for DumpPlugin {
             .map(|d| OpenDump {
                 kind: d.kind,
                 dir: ctx.out_dir.join(&d.dir),
+                name: d.dir.clone(),
                 frames: FrameSteps::new(d.interval, &d.times, ctx.dt),
                 events: d.events.clone(),
                 last: None,
@@ -271,9 +278,15 @@ impl Plugin for DumpPlugin {
         Ok(())
     }
     fn open_outputs(&self, world: &mut World) -> Result<(), String> {
-        for d in &world.resource::<Dumps>().open {
+        let continued = world.get_resource::<crate::world::run_state::ContinuedFrom>().map(|c| c.0.clone());
+        let mut dumps = world.resource_mut::<Dumps>();
+        for d in &mut dumps.open {
             std::fs::create_dir_all(&d.dir).map_err(|e| format!("cannot create the dump folder {}: {e}", d.dir.display()))?;
+            let first = continued.as_ref().and_then(|file| first_part_dir(file, &d.name));
+            d.collection.relink(&d.dir, first.as_deref());
         }
+        // The static walls' file, written with the first frame: again unless it is here.
+        dumps.walls_written = dumps.open.iter().any(|d| d.kind == DumpKind::Particles && d.collection.names("walls.vtp"));
         Ok(())
     }
     fn finish_outputs(&self, world: &mut World, _scenario: &str) -> Result<Vec<PathBuf>, String> {

@@ -36,6 +36,11 @@ fn always(_: &World) -> bool {
 #[derive(Resource, Clone, Copy, Debug)]
 pub struct LoadedParticles(pub u32);
 
+/// The checkpoint file a continued run was read from: its outputs find the first part's
+/// files by it (the dump frames before the checkpoint, in a run folder of their own).
+#[derive(Resource, Clone, Debug)]
+pub struct ContinuedFrom(pub std::path::PathBuf);
+
 /// Every piece of run state of a scene, in build order.
 #[derive(Default)]
 pub struct RunState(Vec<Entry>);
