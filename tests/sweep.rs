@@ -61,6 +61,31 @@ fn the_peak_force_of_chung_ooi_1_converges_at_second_order_in_dt() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Chung & Ooi test 2 (scenarios/verification/chung_ooi_2.ron): the same Hertz contact
+/// through the wall contact, an aluminium sphere on a rigid plane. The peak force converges
+/// at second order too (measured 1.99): halving the step divides its error by 3.5–4.5 down
+/// to 16 % of the Rayleigh step; at 16 % (43 steps per contact, the impact is slow) it is
+/// within 0.05 % of Hertz (measured 0.043 %).
+#[test]
+fn the_peak_force_of_chung_ooi_2_on_a_wall_converges_at_second_order_in_dt() {
+    let dir = run_shipped("co2", "sweeps/chung_ooi_2_dt.ron");
+    let runs = runs(&dir, &["peak_force", "kinetic_after"]);
+    assert_eq!(runs.len(), 5);
+    let hertz = 11369.858;
+    let err: Vec<(f64, f64)> = runs.iter().map(|r| (r.dt, (r.observables[0].unwrap() - hertz).abs() / hertz)).collect();
+    for (r, (dt, e)) in runs.iter().zip(&err) {
+        println!("dt {dt:.3e}: peak {:.3} N ({e:.2e}), kinetic after {:.9} J", r.observables[0].unwrap(), r.observables[1].unwrap());
+    }
+    for w in err[..4].windows(2) {
+        let ratio = w[1].1 / w[0].1;
+        assert!((3.5..4.5).contains(&ratio), "error ratio {ratio:.2} between dt {:.2e} and {:.2e}", w[0].0, w[1].0);
+    }
+    let order = order_of_convergence(&err).unwrap();
+    assert!((1.9..2.1).contains(&order), "observed order {order:.3}");
+    assert!(err[3].1 < 5e-4, "at 16 % of the Rayleigh step the peak is within 0.05 % of Hertz: {:.2e}", err[3].1);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// The closed elastic box (scenarios/verification/elastic_box.ron): nothing dissipates, so
 /// the energy ledger's closure is the integrator's energy error, with a zero reference. Its
 /// largest magnitude over 2 s is second order in dt (measured 2.14; velocity Verlet is
