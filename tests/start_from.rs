@@ -211,3 +211,67 @@ fn an_auto_bonding_rule_that_fired_in_the_checkpoint_bonds_only_the_new_particle
     assert!(expected.len() > held.len() + 50 && expected.contains(&pair));
     assert_eq!(bonded(&mut other), expected, "settle, then bond: the rule bonds the settled pile");
 }
+
+/// A cable hanging on a brake ring and rocks pushed along a floor by a moving wall.
+fn ring_and_pusher(name: &str, duration: f64, extra: &str) -> String {
+    format!(
+        "Scenario(
+    name: \"{name}\",
+    solver: (dt: Fixed(1e-5), duration: {duration}, gravity: (0, 0, -9.81)),
+    materials: [
+        (name: \"rock\", density: 2500, shear_modulus: 1e8, poisson: 0.25),
+        (name: \"wire\", density: 5000, shear_modulus: 3e9, poisson: 0.15),
+    ],
+    interactions: [
+        (between: (\"rock\", \"rock\"), friction: 0.5, restitution: 0.3),
+        (between: (\"rock\", \"wire\"), friction: 0.5, restitution: 0.3),
+        (between: (\"wire\", \"wire\"), friction: 0.5, restitution: 0.3),
+    ],
+    bond_types: [(name: \"wire\", s_n: 5e8, s_t: 4e8)],
+    generators: [
+        (name: \"cable\", material: \"wire\", layout: Cable(points: [(0.05, 0.3, 0.15), (0.35, 0.3, 0.15)], radius: 0.01, bond: \"wire\")),
+        (name: \"rocks\", material: \"rock\", layout: Lattice(radius: 0.02, origin: (0.1, 0.0, 0.02), spacing: (0.041, 0.041, 0.041), count: (3, 2, 1))),
+    ],
+    walls: [
+        (name: \"floor\", material: \"rock\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1))),
+        (name: \"pusher\", material: \"rock\", velocity: (0.5, 0, 0), shape: Rectangle(origin: (0.079, -0.05, 0), u: (0, 0.2, 0), v: (0, 0, 0.1))),
+    ],
+    dissipators: [
+        (name: \"ring\", cable: \"cable\", end: First, anchor: (0.0, 0.3, 0.15), stiffness: 1e5, activation_force: 0.5, hardening: 10, stroke: 0.05),
+    ],
+    {extra}
+)"
+    )
+}
+
+/// A scene started from the state at 0.05 s, with the same ring and the same moving wall,
+/// ends bit for bit as the straight 0.1 s run: the ring keeps its rest length and slip (the
+/// cable has stretched it), the wall where it had moved to. Before, the ring took its rest
+/// length from the cable's generated place and the wall jumped back to its start.
+#[test]
+fn a_start_keeps_the_shared_brake_rings_and_moving_walls_where_the_checkpoint_left_them() {
+    let dir = fresh_dir("start-from-ring-wall");
+    let mut straight = Simulation::new(&Scene::from_str("straight.ron", &ring_and_pusher("straight", 0.1, ""), &dir).unwrap()).unwrap();
+    straight.run_steps(10_000, |_| {}).unwrap();
+    let settle = dir.join("settle.ron");
+    std::fs::write(&settle, ring_and_pusher("settle", 0.05, "outputs: [Checkpoint()],")).unwrap();
+    let (code, stderr) = flexdem(&["run", settle.to_str().unwrap(), "--out", dir.join("settled").to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let text = ring_and_pusher("go_on", 0.05, "start_from: \"settled/checkpoints/step_000005000.checkpoint\",");
+    let mut scene = Scene::from_str("go_on.ron", &text, &dir).unwrap_or_else(|e| panic!("{e}"));
+    scene.out_dir = dir.join("go_on");
+    let mut started = Simulation::new(&scene).unwrap();
+    started.run_steps(5000, |_| {}).unwrap();
+    let rings = |sim: &Simulation| sim.world.resource::<flexdem::dissipator::BrakeRings>().0[0].state;
+    let checkpoint = flexdem::checkpoint::Checkpoint::read(&dir.join("settled/checkpoints/step_000005000.checkpoint")).unwrap();
+    let at_start = rings(&Simulation::restart(&Scene::load(&settle).unwrap(), &checkpoint).unwrap());
+    assert!(at_start.slip > 0.0, "the cable has slipped the ring by the checkpoint: {at_start:?}");
+    let (a, b) = (rings(&straight), rings(&started));
+    assert_eq!((a.rest_length.to_bits(), a.slip.to_bits()), (b.rest_length.to_bits(), b.slip.to_bits()));
+    let (p, q) = (straight.particles(), started.particles());
+    assert!(p.iter().any(|x| x.velocity.x > 0.1 && x.radius == 0.02), "the pusher moves the rocks");
+    let bits = |p: &flexdem::sim::ParticleState| [p.position, p.velocity, p.angular_velocity].map(|v| v.to_array().map(f64::to_bits));
+    for (x, y) in p.iter().zip(&q) {
+        assert_eq!(bits(x), bits(y), "particle {} differs", x.id);
+    }
+}

@@ -45,6 +45,23 @@ pub struct Ring {
     pub released: f64,
 }
 
+/// A scene started from a checkpoint's bodies: a ring the checkpoint's scene had too (same
+/// sphere, anchor and law) keeps its state, its rest length and slip, with no energy
+/// dissipated yet on this run's clock; another ring starts unstressed where its sphere is
+/// now (the rest length the build took from the sphere's generated place would pull a
+/// settled cable at t = 0).
+fn start_rings(world: &mut World, saved: BrakeRings) -> Result<(), String> {
+    let mut q = world.query_filtered::<(&crate::world::components::ParticleId, &Position), With<Particle>>();
+    let place: std::collections::HashMap<u32, DVec3> = q.iter(world).map(|(id, x)| (id.0, x.0)).collect();
+    for ring in &mut world.resource_mut::<BrakeRings>().0 {
+        match saved.0.iter().find(|s| s.particle == ring.particle && s.anchor == ring.anchor && s.params == ring.params) {
+            Some(s) => (ring.state, ring.last, ring.released) = (BrakeRingState { dissipated: 0.0, ..s.state }, s.last, 0.0),
+            None => ring.state = BrakeRingState::new(place.get(&ring.particle).map_or(ring.state.rest_length, |x| x.distance(ring.anchor))),
+        }
+    }
+    Ok(())
+}
+
 /// The rings, updated every step.
 #[derive(Resource, Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct BrakeRings(pub Vec<Ring>);
@@ -122,7 +139,10 @@ impl DissipatorPlugin {
 
 impl Plugin for DissipatorPlugin {
     fn run_state(&self, state: &mut RunState) {
-        state.resource::<BrakeRings>("dissipator.rings");
+        state.custom_initial("dissipator.rings", |w| w.resource::<BrakeRings>().clone(), |w, rings| {
+            w.insert_resource(rings);
+            Ok(())
+        }, start_rings);
     }
     fn name(&self) -> &'static str {
         "dissipator"

@@ -530,6 +530,15 @@ fn restore_contacts(world: &mut World, saved: SavedContacts) -> Result<(), Strin
 fn start_contacts(world: &mut World, saved: SavedContacts) -> Result<(), String> {
     let now = wall_identities(world);
     let index: Vec<Option<u16>> = saved.walls.iter().map(|w| now.iter().position(|n| n == w).map(|k| k as u16)).collect();
+    // A shared wall is the same body: where it moved to comes with its contacts.
+    if let Some(StartOffsets(offsets)) = world.remove_resource::<StartOffsets>() {
+        let mut q = world.query::<(&WallIndex, &mut WallOffset)>();
+        for (i, mut o) in q.iter_mut(world) {
+            if let Some(old) = index.iter().position(|n| *n == Some(i.0)) {
+                o.0 = offsets.get(old).copied().unwrap_or_default();
+            }
+        }
+    }
     let old = saved.contacts;
     let mut fresh = std::mem::take(&mut *world.resource_mut::<WallContacts>());
     let particles = old.start.len().saturating_sub(1);
@@ -557,6 +566,16 @@ fn start_contacts(world: &mut World, saved: SavedContacts) -> Result<(), String>
     Ok(())
 }
 
+/// A checkpoint's wall displacements (by its wall index), for [`start_contacts`] to give
+/// the walls this scene shares with it.
+#[derive(Resource)]
+struct StartOffsets(Vec<DVec3>);
+
+fn start_offsets(world: &mut World, offsets: Vec<DVec3>) -> Result<(), String> {
+    world.insert_resource(StartOffsets(offsets));
+    Ok(())
+}
+
 /// The walls' displacements, by wall index.
 fn save_offsets(world: &mut World) -> Vec<DVec3> {
     let mut walls: Vec<(WallIndex, DVec3)> = world.query::<(&WallIndex, &WallOffset)>().iter(world).map(|(i, o)| (*i, o.0)).collect();
@@ -574,7 +593,8 @@ fn restore_offsets(world: &mut World, offsets: Vec<DVec3>) -> Result<(), String>
 
 impl Plugin for WallContactPlugin {
     fn run_state(&self, state: &mut RunState) {
-        state.custom("wall.offsets", save_offsets, restore_offsets);
+        // Before the contacts: a start from a checkpoint moves the shared walls with them.
+        state.custom_initial("wall.offsets", save_offsets, restore_offsets, start_offsets);
         state.custom_initial("wall.contacts", save_contacts, restore_contacts, start_contacts);
         state.part::<WallPenetration, _>("wall.penetration", |p| (p.beyond_warning, p.deepest.clone()), |p, (n, deepest)| {
             (p.beyond_warning, p.deepest) = (n, deepest);
