@@ -282,14 +282,16 @@ impl Plugin for RecordPlugin {
                 .to_vec(),
         };
         let duration = ctx.steps as f64 * ctx.dt;
-        let events = world.contains_resource::<EventLog>();
+        // Whichever the build order: the scene watches events if it has their plugin.
+        let events = ctx.plugins.iter().any(|p| p.name() == "events");
         layout::send_layout(&rec, &columns, events, duration, 0.0).map_err(|e| format!("cannot write the viewer layout: {e}"))?;
         let interval_steps = ((interval / ctx.dt).round() as u64).max(1);
         let path = ctx.out_dir.join(&self.path);
         world.insert_resource(Recorder { rec, path, opened: false, interval_steps, last_frame: None, plane_square, max_speed, max_tension, layout: (columns, duration), id, groups });
         // Until the recording is closed (finish_outputs takes it).
         let open = resource_exists::<Recorder>;
-        schedule.add_systems((record_frame, record_series, record_events).chain().run_if(open).in_set(OutputSystems::Recording));
+        // The series and events of the step first: the frame's flush writes them to the file.
+        schedule.add_systems((record_series, record_events, record_frame).chain().run_if(open).in_set(OutputSystems::Recording));
         Ok(())
     }
 
