@@ -49,16 +49,10 @@ fn chain(n_free: usize, tip_rho: f64, tip_load: f64, damping: f64) -> (Simulatio
     (sim(&ron), dt)
 }
 
-/// Angular frequency from the zero crossings of a sampled signal.
+/// Angular frequency of a sampled signal: the sweeps' measure (crossings of the time mean
+/// over whole periods, a cubic between samples).
 fn frequency(samples: &[(f64, f64)]) -> f64 {
-    let crossings: Vec<f64> = samples
-        .windows(2)
-        .filter(|w| w[0].1.signum() != w[1].1.signum())
-        .map(|w| w[0].0 + (w[1].0 - w[0].0) * w[0].1 / (w[0].1 - w[1].1))
-        .collect();
-    assert!(crossings.len() >= 6, "only {} zero crossings", crossings.len());
-    let half_periods = (crossings.len() - 1) as f64;
-    PI * half_periods / (crossings.last().unwrap() - crossings[0])
+    flexdem::sweep::observe::measure(samples, flexdem::sweep::observe::Measure::Frequency).expect("at least one whole period")
 }
 
 #[test]
@@ -85,7 +79,9 @@ fn axial_chain_fixed_free_frequencies() {
         }
         let measured = frequency(&samples);
         println!("mode {mode}: ω = {measured:.3} rad/s, theory {omega:.3}");
-        assert!(rel(measured, omega) < 0.01, "mode {mode}: {measured} vs {omega}");
+        // Measured 2.2e-6 (mode 1) and 2.1e-5 (mode 2): Verlet's phase error (ω Δt)²/24 at
+        // ω Δt = 0.0075 and 0.022, i.e. 2.3e-6 and 2.1e-5; 1e-4 fails any other error.
+        assert!(rel(measured, omega) < 1e-4, "mode {mode}: {measured} vs {omega}");
         assert_eq!(pair_touching(&sim), 0, "only the bonds act");
     }
 }
@@ -119,5 +115,7 @@ fn cantilever_tip_deflection_and_first_frequency() {
     }
     let measured = frequency(&samples);
     println!("first bending frequency {measured:.4} rad/s, beam theory {omega:.4}");
-    assert!(rel(measured, omega) < 0.03, "ω₁ {measured} vs {omega}");
+    // Measured −0.28 % (released from a static deflection, the tip carries higher modes too;
+    // started in the first mode the same chain is −0.16 %: docs/error_vs_runtime.md §1d).
+    assert!(rel(measured, omega) < 0.01, "ω₁ {measured} vs {omega}");
 }
