@@ -90,3 +90,49 @@ fn recording_holds_particles_bonds_walls_and_series() {
     assert!(ke.windows(2).all(|w| w[1] > w[0]), "the rocks fall: kinetic energy grows {ke:?}");
     assert_eq!(rows.get("/series/max_bond_tension_N"), Some(&frames));
 }
+
+/// The layout is sent again at the end of a run, without the series that never changed:
+/// here the cable stays clear of the floor (`wall_contacts` stays 0), keeps its 10 bonds
+/// and breaks none, while it sags (`max_bond_tension_N` changes) and its spheres touch
+/// (`contacts`). The viewer takes the last layout sent.
+#[test]
+fn the_layout_at_the_end_leaves_out_the_series_that_did_not_change() {
+    let dir = std::env::temp_dir().join("flexdem-record-constant");
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut scene = common::scene(
+        "(name: \"rec\", solver: (dt: Fixed(2e-6), duration: 0.005, gravity: (0, 0, -9.81)),
+          materials: [(name: \"cable\", density: 5500, shear_modulus: 3e10, poisson: 0.15)],
+          interactions: [(between: (\"cable\", \"cable\"), friction: 0.5, restitution: 0.1)],
+          bond_types: [(name: \"b\", s_n: 8e10, s_t: 5e10, sigma_c: 1e12, tau_c: 1e12)],
+          generators: [(name: \"cable\", material: \"cable\", layout: Cable(points: [(0, 0, 0.1), (0.4, 0, 0.1)], radius: 0.02, bond: \"b\"))],
+          walls: [(name: \"floor\", material: \"cable\", shape: Plane(point: (0, 0, 0), normal: (0, 0, 1)))],
+          outputs: [Csv(file: \"s.csv\", interval: 1e-3), Rrd(file: \"run.rrd\", interval: 1e-3)])",
+    );
+    scene.out_dir = dir.clone();
+    let mut sim = flexdem::Simulation::new(&scene).unwrap();
+    sim.run_steps(sim.total_steps, |_| {}).unwrap();
+    sim.finish("rec").unwrap();
+    // Each blueprint sent, in order, as printed tables.
+    let reader = std::io::BufReader::new(std::fs::File::open(dir.join("run.rrd")).unwrap());
+    let mut blueprints: Vec<(String, String)> = Vec::new();
+    for msg in DecoderApp::decode_eager(reader).unwrap() {
+        let LogMsg::ArrowMsg(store, arrow) = msg.unwrap() else { continue };
+        if store.kind() != rerun::StoreKind::Blueprint {
+            continue;
+        }
+        let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
+        let id = format!("{store:?}");
+        match blueprints.iter_mut().find(|b| b.0 == id) {
+            Some(b) => b.1.push_str(&format!("{chunk}\n")),
+            None => blueprints.push((id, format!("{chunk}\n"))),
+        }
+    }
+    assert_eq!(blueprints.len(), 2, "the layout at the start and at the end");
+    let (first, last) = (&blueprints[0].1, &blueprints[1].1);
+    for constant in ["/series/wall_contacts", "/series/bonds", "/series/broken_bonds"] {
+        assert!(first.contains(constant), "{constant} in the first layout:\n{first}");
+        assert!(!last.contains(constant), "{constant} left out at the end:\n{last}");
+    }
+    assert!(last.contains("/series/max_bond_tension_N") && last.contains("/series/contacts") && last.contains("sim_time"), "{last}");
+}
+

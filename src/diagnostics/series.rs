@@ -317,16 +317,18 @@ impl SeriesTable {
         Ok(written)
     }
 
+    /// Whether column `c`'s finite values are not all the same (a count that stayed 0 does
+    /// not change; an impact time, undefined until the impact, does not either).
+    pub fn changes(&self, c: usize) -> bool {
+        let mut values = self.rows.iter().map(|r| r[c]).filter(|v| v.is_finite());
+        values.next().is_some_and(|first| values.any(|v| v != first))
+    }
+
     /// The figures to draw, their columns as indices into the table: those of the listed
     /// columns, or of every column whose finite values are not all the same.
     fn figures(&self, plots: &Plots) -> Vec<super::figures::Figure> {
         let chosen: Vec<usize> = if plots.listed.is_empty() {
-            (1..self.columns.len())
-                .filter(|&c| {
-                    let mut values = self.rows.iter().map(|r| r[c]).filter(|v| v.is_finite());
-                    values.next().is_some_and(|first| values.any(|v| v != first))
-                })
-                .collect()
+            (1..self.columns.len()).filter(|&c| self.changes(c)).collect()
         } else {
             plots.listed.clone()
         };

@@ -16,10 +16,29 @@ use rerun::blueprint::{Blueprint, BlueprintActivation, BlueprintPanel, Horizonta
 /// Seconds of viewing the whole run takes at the recording's playback speed.
 pub const VIEWING_SECONDS: f64 = 60.0;
 
-/// Sends the layout for a recording of a run lasting `duration` s whose series are
-/// `columns` (time excluded), whose frames start at `from` s (a continued run's: it plays
-/// what is left in the same minute).
-pub fn send_layout(rec: &rerun::RecordingStream, columns: &[Column], events: bool, duration: f64, from: f64) -> rerun::RecordingStreamResult<()> {
+/// What a recording's layout is made from.
+#[derive(Clone, Debug)]
+pub struct Layout {
+    /// The series (time excluded).
+    pub columns: Vec<Column>,
+    /// The scene watches events: they get a tab.
+    pub events: bool,
+    /// The run's duration, s.
+    pub duration: f64,
+    /// Where this file's frames start, s (a continued run's: it plays what is left in the
+    /// same minute).
+    pub from: f64,
+}
+
+impl Layout {
+    /// Sends it. At the end of a run it is sent again without the series that did not
+    /// change (`changing`, indices into `columns`): the viewer takes the last layout sent.
+    pub fn send(&self, rec: &rerun::RecordingStream) -> rerun::RecordingStreamResult<()> {
+        send_layout(rec, &self.columns, self.events, self.duration, self.from)
+    }
+}
+
+fn send_layout(rec: &rerun::RecordingStream, columns: &[Column], events: bool, duration: f64, from: f64) -> rerun::RecordingStreamResult<()> {
     let scene = Spatial3DView::new("scene").with_origin("/world");
     let mut tabs: Vec<rerun::blueprint::ContainerLike> = figures(columns)
         .into_iter()

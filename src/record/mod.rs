@@ -51,8 +51,8 @@ pub struct Recorder {
     plane_square: (DVec3, f64),
     max_speed: Option<f64>,
     max_tension: Option<f64>,
-    /// The series and the duration the layout was made for.
-    layout: (Vec<crate::diagnostics::Column>, f64),
+    /// What the layout was made from.
+    layout: layout::Layout,
     /// The recording id: a continued run's recording has its first part's, so that the
     /// viewer shows the two files as one recording.
     id: String,
@@ -281,13 +281,12 @@ impl Plugin for RecordPlugin {
                 .map(|(n, u)| crate::diagnostics::Column::new(n, u))
                 .to_vec(),
         };
-        let duration = ctx.steps as f64 * ctx.dt;
         // Whichever the build order: the scene watches events if it has their plugin.
-        let events = ctx.plugins.iter().any(|p| p.name() == "events");
-        layout::send_layout(&rec, &columns, events, duration, 0.0).map_err(|e| format!("cannot write the viewer layout: {e}"))?;
+        let layout = layout::Layout { columns, events: ctx.plugins.iter().any(|p| p.name() == "events"), duration: ctx.steps as f64 * ctx.dt, from: 0.0 };
+        layout.send(&rec).map_err(|e| format!("cannot write the viewer layout: {e}"))?;
         let interval_steps = ((interval / ctx.dt).round() as u64).max(1);
         let path = ctx.out_dir.join(&self.path);
-        world.insert_resource(Recorder { rec, path, opened: false, interval_steps, last_frame: None, plane_square, max_speed, max_tension, layout: (columns, duration), id, groups });
+        world.insert_resource(Recorder { rec, path, opened: false, interval_steps, last_frame: None, plane_square, max_speed, max_tension, layout, id, groups });
         // Until the recording is closed (finish_outputs takes it).
         let open = resource_exists::<Recorder>;
         // The series and events of the step first: the frame's flush writes them to the file.
@@ -301,7 +300,7 @@ impl Plugin for RecordPlugin {
     }
 
     fn open_outputs(&self, world: &mut World) -> Result<(), String> {
-        let step = world.resource::<Clock>().step;
+        let Clock { step, time, .. } = *world.resource::<Clock>();
         let mut recorder = world.resource_mut::<Recorder>();
         // A continued run's recording is its own file, named after the step it starts at (the
         // first run's, if it is in the same folder, stays as it was), with the first's id.
@@ -323,10 +322,9 @@ impl Plugin for RecordPlugin {
         // series logged here from t = 0 would open the viewer where no particle is yet).
         let (rec, path) = (recorder.rec.clone(), recorder.path.clone());
         let failed = |e: rerun::RecordingStreamError| format!("cannot write the recording {}: {e}", path.display());
-        let (columns, duration) = recorder.layout.clone();
+        recorder.layout.from = time;
         recorder.last_frame = Some(step);
-        let events = world.contains_resource::<EventLog>();
-        layout::send_layout(&rec, &columns, events, duration, world.resource::<Clock>().time).map_err(failed)?;
+        recorder.layout.send(&rec).map_err(failed)?;
         log_frame(world).map_err(failed)
     }
 
@@ -335,7 +333,14 @@ impl Plugin for RecordPlugin {
         if !recorder.opened {
             return Ok(Vec::new());
         }
-        let flushed = recorder.rec.flush_blocking();
+        // The layout again, without the series that never changed (a count that stayed 0):
+        // as curves they say nothing.
+        let mut layout = recorder.layout.clone();
+        if let Some(table) = world.get_resource::<SeriesTable>() {
+            layout.columns = (1..table.columns.len()).filter(|&c| table.changes(c)).map(|c| table.columns[c].clone()).collect();
+        }
+        let resent = if layout.columns.len() < recorder.layout.columns.len() { layout.send(&recorder.rec).map_err(|e| e.to_string()) } else { Ok(()) };
+        let flushed = resent.and_then(|()| recorder.rec.flush_blocking().map_err(|e| e.to_string()));
         // Dropping the last handle ends the stream: the file gets its footer.
         let Recorder { rec, path, .. } = recorder;
         drop(rec);
