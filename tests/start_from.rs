@@ -270,8 +270,33 @@ fn a_start_keeps_the_shared_brake_rings_and_moving_walls_where_the_checkpoint_le
     assert_eq!((a.rest_length.to_bits(), a.slip.to_bits()), (b.rest_length.to_bits(), b.slip.to_bits()));
     let (p, q) = (straight.particles(), started.particles());
     assert!(p.iter().any(|x| x.velocity.x > 0.1 && x.radius == 0.02), "the pusher moves the rocks");
+    assert_eq!(p.len(), q.len());
     let bits = |p: &flexdem::sim::ParticleState| [p.position, p.velocity, p.angular_velocity].map(|v| v.to_array().map(f64::to_bits));
     for (x, y) in p.iter().zip(&q) {
         assert_eq!(bits(x), bits(y), "particle {} differs", x.id);
     }
+}
+
+/// A ring the checkpoint's scene did not have starts unstressed where its sphere is now:
+/// the cable settled (fell 12 mm) without a ring, and the new scene's ring takes the settled
+/// distance to its anchor as its rest length, not the distance from the generated place.
+#[test]
+fn a_brake_ring_of_the_new_scene_starts_unstressed_on_a_cable_that_settled_without_one() {
+    let dir = fresh_dir("start-from-new-ring");
+    let ring = ring_and_pusher("x", 0.05, "");
+    let (start, end) = (ring.find("    dissipators: [").unwrap(), ring.find("    ],\n    \n)").unwrap() + "    ],\n".len());
+    let settle = dir.join("settle.ron");
+    std::fs::write(&settle, format!("{}{}", &ring[..start], &ring[end..]).replace("name: \"x\"", "name: \"settle\"").replace("\n    \n)", "\n    outputs: [Checkpoint()],\n)")).unwrap();
+    let (code, stderr) = flexdem(&["run", settle.to_str().unwrap(), "--out", dir.join("settled").to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let text = ring_and_pusher("go_on", 0.05, "start_from: \"settled/checkpoints/step_000005000.checkpoint\",");
+    let mut scene = Scene::from_str("go_on.ron", &text, &dir).unwrap_or_else(|e| panic!("{e}"));
+    scene.out_dir = dir.join("go_on");
+    let mut sim = Simulation::new(&scene).unwrap();
+    let end_sphere = sim.particles()[0].position;
+    let anchor = glam::DVec3::new(0.0, 0.3, 0.15);
+    assert!(end_sphere.z < 0.15 - 0.01, "the cable fell while it settled: z = {}", end_sphere.z);
+    let state = sim.world.resource::<flexdem::dissipator::BrakeRings>().0[0].state;
+    assert_eq!(state.rest_length.to_bits(), end_sphere.distance(anchor).to_bits(), "rest length {} m, the sphere is {} m from the anchor", state.rest_length, end_sphere.distance(anchor));
+    assert_eq!(state.slip, 0.0);
 }

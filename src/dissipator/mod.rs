@@ -139,7 +139,7 @@ impl DissipatorPlugin {
 
 impl Plugin for DissipatorPlugin {
     fn run_state(&self, state: &mut RunState) {
-        state.custom_initial("dissipator.rings", |w| w.resource::<BrakeRings>().clone(), |w, rings| {
+        state.custom_initial_or_default("dissipator.rings", |w| w.resource::<BrakeRings>().clone(), |w, rings| {
             w.insert_resource(rings);
             Ok(())
         }, start_rings);

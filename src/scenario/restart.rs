@@ -61,10 +61,17 @@ pub fn differences(saved: &Scenario, new: &Scenario, time: f64, dt: f64) -> Vec<
     out
 }
 
-/// Whether a generator's particles were spawned by a checkpoint at `time` with step `dt`:
-/// its last step began at time − dt, and took what had started by then.
+/// Whether something due at `at` (a generator's start, an auto-bonding rule's time) had
+/// happened by a checkpoint at `time` with step `dt`: its last step began at time − dt and
+/// took what was due by then, as the spawn and the bond formation do (`at ≤ t + 1e-12` at
+/// a step's start).
+fn due_by(at: f64, time: f64, dt: f64) -> bool {
+    at <= time - dt + 1e-12
+}
+
+/// Whether a generator's particles were spawned by a checkpoint at `time` with step `dt`.
 fn started(g: &GeneratorSpec, time: f64, dt: f64) -> bool {
-    g.start_time <= time - 0.5 * dt
+    due_by(g.start_time, time, dt)
 }
 
 /// The generators that had started by the checkpoint (time, dt): the same, at the same
@@ -92,11 +99,11 @@ fn started_generators(out: &mut Vec<String>, saved: &Scenario, new: &Scenario, t
 /// The auto-bonding rules of `new` (their places in its list) that the checkpoint's scenario
 /// has too, the same in every field, and that had fired by the checkpoint (time, dt): they
 /// have bonded the loaded particles already, so they bond only pairs with a new particle.
-/// Any other rule bonds as written, the loaded particles too ("settle, then bond").
+/// Any other rule bonds as written, the loaded particles too ("settle, then bond"). (A
+/// fired rule skips every pair among the loaded particles, also those of a batch that
+/// appeared after it fired.)
 pub fn fired_rules(saved: &Scenario, new: &Scenario, time: f64, dt: f64) -> Vec<usize> {
-    // A rule fires in the first step that begins at or after its time, as a generator starts.
-    let fired = |at: f64| at <= time - 0.5 * dt;
-    (0..new.auto_bonds.len()).filter(|&k| saved.auto_bonds.iter().any(|r| *r == new.auto_bonds[k] && fired(r.at))).collect()
+    (0..new.auto_bonds.len()).filter(|&k| saved.auto_bonds.iter().any(|r| *r == new.auto_bonds[k] && due_by(r.at, time, dt))).collect()
 }
 
 /// What keeps a scenario from starting at t = 0 from a checkpoint's bodies (`start_from`):

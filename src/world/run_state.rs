@@ -21,6 +21,9 @@ struct Entry {
     initial: bool,
     /// How such a scene takes it, if not as a continued run does.
     restore_initial: Option<RestoreFn>,
+    /// What such a scene takes when the checkpoint lacks the piece (its scene had none of
+    /// it), encoded; `None`: the build's state stays.
+    when_missing: Option<Vec<u8>>,
     /// An output's state, which a continued run may add or drop ([`Declared::optional`]).
     optional: bool,
     save: SaveFn,
@@ -36,10 +39,16 @@ fn always(_: &World) -> bool {
 #[derive(Resource, Clone, Copy, Debug)]
 pub struct LoadedParticles(pub u32);
 
-/// The checkpoint file a continued run was read from: its outputs find the first part's
-/// files by it (the dump frames before the checkpoint, in a run folder of their own).
+/// The checkpoint a continued run was read from: its file (made absolute) and the text of
+/// the scenario that wrote it. Its outputs find the first part's files by them (the dump
+/// frames before the checkpoint, in a run folder of their own).
 #[derive(Resource, Clone, Debug)]
-pub struct ContinuedFrom(pub std::path::PathBuf);
+pub struct ContinuedFrom {
+    /// The checkpoint file.
+    pub file: std::path::PathBuf,
+    /// The scenario that wrote it.
+    pub scenario: String,
+}
 
 /// Every piece of run state of a scene, in build order.
 #[derive(Default)]
@@ -93,6 +102,7 @@ impl RunState {
             present: |world| world.contains_resource::<R>(),
             initial: false,
             restore_initial: None,
+            when_missing: None,
             optional: false,
             save: Box::new(move |world| encode(name, world.get_resource::<R>().ok_or_else(|| missing(name))?)),
             restore: Box::new(move |world, bytes| {
@@ -117,6 +127,7 @@ impl RunState {
             present: |world| world.contains_resource::<R>(),
             initial: false,
             restore_initial: None,
+            when_missing: None,
             optional: false,
             save: Box::new(move |world| encode(name, &get(world.get_resource::<R>().ok_or_else(|| missing(name))?))),
             restore: Box::new(move |world, bytes| {
@@ -134,6 +145,7 @@ impl RunState {
             present: always,
             initial: false,
             restore_initial: None,
+            when_missing: None,
             optional: false,
             save: Box::new(move |world| encode(name, &save(world))),
             restore: Box::new(move |world, bytes| restore(world, decode::<S>(name, bytes)?)),
@@ -152,6 +164,22 @@ impl RunState {
         let entry = self.custom(name, save, restore).0;
         entry.initial = true;
         entry.restore_initial = Some(Box::new(move |world, bytes| restore_initial(world, decode::<S>(name, bytes)?)));
+    }
+
+    /// As [`RunState::custom_initial`], and a scene started from a checkpoint that lacks
+    /// the piece takes `S::default()` with `restore_initial` (a brake ring of its own on a
+    /// cable that settled without one).
+    pub fn custom_initial_or_default<S: Serialize + DeserializeOwned + Default + 'static>(
+        &mut self,
+        name: &'static str,
+        save: fn(&mut World) -> S,
+        restore: fn(&mut World, S) -> Result<(), String>,
+        restore_initial: fn(&mut World, S) -> Result<(), String>,
+    ) {
+        // A default value (an empty list) always encodes.
+        let default = encode(name, &S::default()).expect("a default state encodes");
+        self.custom_initial(name, save, restore, restore_initial);
+        self.0.last_mut().expect("just pushed").when_missing = Some(default);
     }
 
     fn push(&mut self, entry: Entry) -> Declared<'_> {
@@ -178,8 +206,14 @@ impl RunState {
             if !(entry.present)(world) {
                 continue;
             }
-            if let Some((_, bytes)) = sections.iter().find(|s| s.0 == entry.name) {
-                (entry.restore_initial.as_ref().unwrap_or(&entry.restore))(world, bytes)?;
+            let restore = entry.restore_initial.as_ref().unwrap_or(&entry.restore);
+            match sections.iter().find(|s| s.0 == entry.name) {
+                Some((_, bytes)) => restore(world, bytes)?,
+                None => {
+                    if let Some(bytes) = &entry.when_missing {
+                        restore(world, bytes)?;
+                    }
+                }
             }
         }
         Ok(())
