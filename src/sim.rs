@@ -194,7 +194,8 @@ impl Simulation {
         }
         let mut sim = Self::build(scene)?;
         if let Some(file) = &checkpoint.file {
-            sim.world.insert_resource(crate::world::run_state::ContinuedFrom(file.clone()));
+            let file = file.canonicalize().unwrap_or_else(|_| file.clone());
+            sim.world.insert_resource(crate::world::run_state::ContinuedFrom { file, scenario: checkpoint.scenario.clone() });
         }
         let this = crate::checkpoint::this_flexdem();
         sim.state.restore(&mut sim.world, &checkpoint.sections).map_err(|e| {

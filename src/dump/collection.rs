@@ -8,10 +8,15 @@
 use std::path::Path;
 
 /// `target` as a path from the folder `base` (`../first/dump/particles_000000100.vtp`),
-/// `/`-separated as ParaView reads it on every system; `None` if either cannot be resolved.
+/// `/`-separated as ParaView reads it on every system (absolute without a shared root);
+/// `None` if either cannot be resolved.
 fn relative(target: &Path, base: &Path) -> Option<String> {
     let (target, base) = (target.canonicalize().ok()?, base.canonicalize().ok()?);
     let common = target.components().zip(base.components()).take_while(|(a, b)| a == b).count();
+    if common == 0 {
+        // No shared root (another drive): the absolute path.
+        return Some(target.to_string_lossy().into_owned());
+    }
     let up = base.components().count() - common;
     let down: Vec<String> = target.components().skip(common).map(|c| c.as_os_str().to_string_lossy().into_owned()).collect();
     Some(std::iter::repeat_n("..".to_owned(), up).chain(down).collect::<Vec<_>>().join("/"))

@@ -118,8 +118,6 @@ impl DumpPlugin {
 struct OpenDump {
     kind: DumpKind,
     dir: PathBuf,
-    /// The folder as the scenario names it, inside the run folder.
-    name: PathBuf,
     frames: FrameSteps,
     /// Events that write a frame at their step.
     events: Vec<EventSpec>,
@@ -223,11 +221,26 @@ fn restore_dumps(dumps: &mut Dumps, saved: SavedDumps) -> Result<(), String> {
     Ok(())
 }
 
-/// The first part's dump folder named `name`, for a run continued from the checkpoint
-/// `file`: in the run folder that holds the checkpoint folder (`<run>/checkpoints/` by
-/// default; a `Checkpoint(dir)` may nest it deeper).
-fn first_part_dir(file: &Path, name: &Path) -> Option<PathBuf> {
-    file.ancestors().skip(2).take(4).map(|run| run.join(name)).find(|dir| dir.is_dir())
+/// The first part's dump folders, in output order, for a run continued from `from`: the
+/// checkpoint's own scenario names them and its checkpoint folder (`Checkpoint(dir)`,
+/// `checkpoints` by default), whose run folder holds them all. Empty if that scenario does
+/// not read (it was checked when the run was accepted).
+fn first_part_dirs(from: &crate::world::run_state::ContinuedFrom) -> Vec<PathBuf> {
+    let Ok(saved) = crate::scenario::parse_str("the checkpoint's scenario", &from.scenario) else { return Vec::new() };
+    let checkpoints = saved.outputs.iter().find_map(|o| match o {
+        OutputSpec::Checkpoint { dir, .. } => Some(PathBuf::from(dir)),
+        _ => None,
+    });
+    let depth = checkpoints.unwrap_or_else(|| PathBuf::from("checkpoints")).components().count();
+    let Some(run) = from.file.ancestors().nth(depth + 1) else { return Vec::new() };
+    saved
+        .outputs
+        .iter()
+        .filter_map(|o| match o {
+            OutputSpec::Particles { dir, .. } | OutputSpec::Bonds { dir, .. } => Some(run.join(dir)),
+            _ => None,
+        })
+        .collect()
 }
 
 impl Plugin for DumpPlugin {
@@ -263,7 +276,6 @@ impl Plugin for DumpPlugin {
             .map(|d| OpenDump {
                 kind: d.kind,
                 dir: ctx.out_dir.join(&d.dir),
-                name: d.dir.clone(),
                 frames: FrameSteps::new(d.interval, &d.times, ctx.dt),
                 events: d.events.clone(),
                 last: None,
@@ -278,12 +290,12 @@ impl Plugin for DumpPlugin {
         Ok(())
     }
     fn open_outputs(&self, world: &mut World) -> Result<(), String> {
-        let continued = world.get_resource::<crate::world::run_state::ContinuedFrom>().map(|c| c.0.clone());
+        let first = world.get_resource::<crate::world::run_state::ContinuedFrom>().map(first_part_dirs).unwrap_or_default();
         let mut dumps = world.resource_mut::<Dumps>();
-        for d in &mut dumps.open {
+        // A continued run has the same dumps in the same order (checked when restored).
+        for (k, d) in dumps.open.iter_mut().enumerate() {
             std::fs::create_dir_all(&d.dir).map_err(|e| format!("cannot create the dump folder {}: {e}", d.dir.display()))?;
-            let first = continued.as_ref().and_then(|file| first_part_dir(file, &d.name));
-            d.collection.relink(&d.dir, first.as_deref());
+            d.collection.relink(&d.dir, first.get(k).map(PathBuf::as_path));
         }
         // The static walls' file, written with the first frame: again unless it is here.
         dumps.walls_written = dumps.open.iter().any(|d| d.kind == DumpKind::Particles && d.collection.names("walls.vtp"));
