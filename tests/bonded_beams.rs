@@ -81,7 +81,7 @@ fn axial_chain_fixed_free_frequencies() {
         println!("mode {mode}: ω = {measured:.3} rad/s, theory {omega:.3}");
         // Measured 2.2e-6 (mode 1) and 2.1e-5 (mode 2): Verlet's phase error (ω Δt)²/24 at
         // ω Δt = 0.0075 and 0.022, i.e. 2.3e-6 and 2.1e-5; 1e-4 fails any other error.
-        assert!(rel(measured, omega) < 1e-4, "mode {mode}: {measured} vs {omega}");
+        assert!(measured > omega && rel(measured, omega) < 1e-4, "mode {mode}: {measured} vs {omega}");
         assert_eq!(pair_touching(&sim), 0, "only the bonds act");
     }
 }

@@ -73,8 +73,13 @@ fn the_peak_force_of_chung_ooi_2_on_a_wall_converges_at_second_order_in_dt() {
     assert_eq!(runs.len(), 5);
     let hertz = 11369.858;
     let err: Vec<(f64, f64)> = runs.iter().map(|r| (r.dt, (r.observables[0].unwrap() - hertz).abs() / hertz)).collect();
+    let energy = 0.226110895;
     for (r, (dt, e)) in runs.iter().zip(&err) {
-        println!("dt {dt:.3e}: peak {:.3} N ({e:.2e}), kinetic after {:.9} J", r.observables[0].unwrap(), r.observables[1].unwrap());
+        let after = r.observables[1].unwrap();
+        println!("dt {dt:.3e}: peak {:.3} N ({e:.2e}), kinetic after {after:.9} J", r.observables[0].unwrap());
+        // Elastic: the energy comes back to 1.3e-4 at worst (16 %); a lost or made dashpot
+        // term would show at 1e-2.
+        assert!((after - energy).abs() / energy < 2e-4, "dt {dt:.3e}: {after} J back of {energy} J");
     }
     for w in err[..4].windows(2) {
         let ratio = w[1].1 / w[0].1;

@@ -59,7 +59,8 @@ fn group_title(c: &Column) -> String {
     let prefix = c.name.split('_').next().unwrap_or(&c.name);
     match quantity(c) {
         None => words(&c.name),
-        Some(("", unit)) => format!("{prefix} ({unit})"),
+        // `energy_kinetic`: not "energy energy (J)".
+        Some((what, unit)) if what.is_empty() || what == prefix => format!("{prefix} ({unit})"),
         Some((what, unit)) => format!("{prefix} {what} ({unit})"),
     }
 }
@@ -128,7 +129,22 @@ pub fn figures(columns: &[Column]) -> Vec<Figure> {
         (f.title, f.y_label) = (name_with_unit(&columns[f.columns[0]]), name_with_unit(&columns[f.columns[0]]));
         f.labels = vec![String::new()];
     }
-    out
+    // Figures that came out with one title show one quantity: one figure, so that no file
+    // or tab is written twice (the scene's `contacts` and the structures' `net_contacts`, …).
+    let mut merged: Vec<Figure> = Vec::new();
+    for f in out {
+        let named = |f: &Figure| -> Vec<String> { f.columns.iter().zip(&f.labels).map(|(&k, l)| if l.is_empty() { words(&columns[k].name) } else { l.clone() }).collect() };
+        match merged.iter_mut().find(|m| m.title == f.title) {
+            Some(m) => {
+                m.labels = named(m);
+                m.labels.extend(named(&f));
+                m.columns.extend(f.columns);
+                m.y_label = m.title.clone();
+            }
+            None => merged.push(f),
+        }
+    }
+    merged
 }
 
 /// A file name for a figure: its title with every run of other characters than letters and
@@ -183,5 +199,12 @@ mod tests {
         let titles: Vec<&str> = g.iter().map(|f| f.title.as_str()).collect();
         assert_eq!(titles, ["max tension (N)", "midpoint deflection (m)", "max bond tension (N)"]);
         assert_eq!((g[0].columns.as_slice(), g[0].labels.join(" ")), ([0, 2, 4, 6].as_slice(), "Cab1 Cab2 Cab3 mesh".to_owned()));
+        // net_catch's columns: the scene's contacts and those of three structures (wall_contacts
+        // reads as one) are one figure; the ledger's energies are not "energy energy".
+        let c: Vec<Column> = ["contacts", "wall_contacts", "net_contacts", "floor_contacts"].iter().map(|n| Column::new(*n, "")).chain([Column::new("energy_kinetic", "J"), Column::new("energy_elastic", "J")]).collect();
+        let g = figures(&c);
+        let titles: Vec<&str> = g.iter().map(|f| f.title.as_str()).collect();
+        assert_eq!(titles, ["contacts", "energy (J)"]);
+        assert_eq!((g[0].columns.as_slice(), g[0].labels.join(",")), ([0, 1, 2, 3].as_slice(), "contacts,wall,net,floor".to_owned()));
     }
 }

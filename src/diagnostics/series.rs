@@ -104,7 +104,11 @@ impl Plots {
             }
             Ok(k)
         };
-        Ok(Plots { dir, listed: listed.iter().map(find).collect::<Result<_, _>>()? })
+        let mut found: Vec<usize> = listed.iter().map(find).collect::<Result<_, _>>()?;
+        // A column listed twice is drawn once.
+        let mut seen = std::collections::HashSet::new();
+        found.retain(|k| seen.insert(*k));
+        Ok(Plots { dir, listed: found })
     }
 }
 
@@ -318,8 +322,12 @@ impl SeriesTable {
     }
 
     /// Whether column `c`'s finite values are not all the same (a count that stayed 0 does
-    /// not change; an impact time, undefined until the impact, does not either).
+    /// not change; an impact time, undefined until the impact, does not either). With fewer
+    /// than two rows (a run stopped at its start) nothing can be told: every column counts.
     pub fn changes(&self, c: usize) -> bool {
+        if self.rows.len() < 2 {
+            return true;
+        }
         let mut values = self.rows.iter().map(|r| r[c]).filter(|v| v.is_finite());
         values.next().is_some_and(|first| values.any(|v| v != first))
     }

@@ -32,7 +32,7 @@ pub struct Layout {
 
 impl Layout {
     /// Sends it. At the end of a run it is sent again without the series that did not
-    /// change (`changing`, indices into `columns`): the viewer takes the last layout sent.
+    /// change: the viewer takes the last layout sent.
     pub fn send(&self, rec: &rerun::RecordingStream) -> rerun::RecordingStreamResult<()> {
         send_layout(rec, &self.columns, self.events, self.duration, self.from)
     }

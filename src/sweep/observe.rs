@@ -52,7 +52,10 @@ impl Measure {
 /// The measure of the series `(t, y)` (in time order; non-finite values are skipped), or
 /// `None` when it is not defined (an empty series, a time outside it, a level never reached).
 pub fn measure(series: &[(f64, f64)], m: Measure) -> Option<f64> {
-    let s: Vec<(f64, f64)> = series.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+    let mut s: Vec<(f64, f64)> = series.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+    // A sample whose time does not follow the one before (a row written twice) is passed
+    // over: interpolations and the peak's parabola divide by time differences.
+    s.dedup_by(|b, a| b.0 <= a.0);
     let last = *s.last()?;
     match m {
         Measure::Max => Some(peak(&s, 1.0)),
@@ -89,13 +92,8 @@ fn integral(s: &[(f64, f64)]) -> f64 {
     s.windows(2).map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0)).sum()
 }
 
-/// See `Measure::Frequency`; `None` with less than one whole period. Samples whose time does
-/// not follow the one before (a row written twice) are passed over: the interpolation
-/// divides by time differences.
+/// See `Measure::Frequency`; `None` with less than one whole period.
 fn frequency(s: &[(f64, f64)]) -> Option<f64> {
-    let mut s = s.to_vec();
-    s.dedup_by(|b, a| b.0 <= a.0);
-    let s = &s[..];
     let span = s.last()?.0 - s[0].0;
     if span <= 0.0 {
         return None;
