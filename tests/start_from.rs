@@ -300,3 +300,27 @@ fn a_brake_ring_of_the_new_scene_starts_unstressed_on_a_cable_that_settled_witho
     assert_eq!(state.rest_length.to_bits(), end_sphere.distance(anchor).to_bits(), "rest length {} m, the sphere is {} m from the anchor", state.rest_length, end_sphere.distance(anchor));
     assert_eq!(state.slip, 0.0);
 }
+
+/// A rule due 0.7 of a step before the checkpoint's time had not fired (the last step
+/// began before it), so a scene started from that state with the same rule bonds the
+/// loaded pile when its own clock reaches the rule's time. Before, a rule was counted as
+/// fired from half a step before the checkpoint, and the pile stayed unbonded.
+#[test]
+fn a_rule_due_within_the_checkpoint_s_last_step_has_not_fired() {
+    let dir = fresh_dir("start-from-rule-due");
+    let gate = "(name: \"gate\", material: \"rock\", shape: Plane(point: (0.15, 0, 0), normal: (-1, 0, 0))),";
+    let extra = "bond_types: [(name: \"glue\", s_n: 1e7, s_t: 1e7)],
+    auto_bonds: [(between: (\"rock\", \"rock\"), contact_radius: 0.0152, bond: \"glue\", at: 0.29993)],";
+    let settle = dir.join("settle.ron");
+    std::fs::write(&settle, gate_box("settle", 0.3, gate, &format!("{extra}\n    outputs: [Checkpoint()],"))).unwrap();
+    let (code, stderr) = flexdem(&["run", settle.to_str().unwrap(), "--out", dir.join("settled").to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let text = gate_box("release", 0.31, gate, &format!("{extra}\n    start_from: \"settled/checkpoints/step_000003000.checkpoint\","));
+    let mut scene = Scene::from_str("release.ron", &text, &dir).unwrap_or_else(|e| panic!("{e}"));
+    scene.out_dir = dir.join("release");
+    let mut sim = Simulation::new(&scene).unwrap();
+    assert!(bonded(&mut sim).is_empty(), "the settle run formed no bond");
+    sim.run_steps(3001, |_| {}).unwrap();
+    let formed = bonded(&mut sim).len();
+    assert!(formed > 300, "the rule bonds the settled pile at the new clock's 0.3 s: {formed} bonds");
+}
