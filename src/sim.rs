@@ -119,6 +119,31 @@ pub struct Simulation {
     checkpoints: Option<(CheckpointPlan, String)>,
 }
 
+/// Where the run that wrote `checkpoint` put its dumps: its scenario names them and its
+/// checkpoint folder (`Checkpoint(dir)`, `checkpoints` by default), whose run folder holds
+/// them all. `None` for a checkpoint not read from a file, or whose scenario does not read
+/// (it was checked when the run was accepted).
+fn continued_from(checkpoint: &Checkpoint) -> Option<crate::world::run_state::ContinuedFrom> {
+    use crate::diagnostics::config::OutputSpec;
+    let file = checkpoint.file.as_ref()?;
+    let file = file.canonicalize().unwrap_or_else(|_| file.clone());
+    let saved = crate::scenario::parse_str("the checkpoint's scenario", &checkpoint.scenario).ok()?;
+    let folder = saved.outputs.iter().find_map(|o| match o {
+        OutputSpec::Checkpoint { dir, .. } => Some(std::path::PathBuf::from(dir)),
+        _ => None,
+    });
+    let run = file.ancestors().nth(folder.unwrap_or_else(|| "checkpoints".into()).components().count() + 1)?;
+    let dumps = saved
+        .outputs
+        .iter()
+        .filter_map(|o| match o {
+            OutputSpec::Particles { dir, .. } | OutputSpec::Bonds { dir, .. } => Some(run.join(dir)),
+            _ => None,
+        })
+        .collect();
+    Some(crate::world::run_state::ContinuedFrom { dumps })
+}
+
 impl Simulation {
     /// Builds the world and the schedule for a scene, opens every output (a file that cannot
     /// be created is an error naming it) and samples the state at t = 0: ready to run.
@@ -193,9 +218,8 @@ impl Simulation {
             ));
         }
         let mut sim = Self::build(scene)?;
-        if let Some(file) = &checkpoint.file {
-            let file = file.canonicalize().unwrap_or_else(|_| file.clone());
-            sim.world.insert_resource(crate::world::run_state::ContinuedFrom { file, scenario: checkpoint.scenario.clone() });
+        if let Some(from) = continued_from(checkpoint) {
+            sim.world.insert_resource(from);
         }
         let this = crate::checkpoint::this_flexdem();
         sim.state.restore(&mut sim.world, &checkpoint.sections).map_err(|e| {

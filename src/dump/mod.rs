@@ -221,28 +221,6 @@ fn restore_dumps(dumps: &mut Dumps, saved: SavedDumps) -> Result<(), String> {
     Ok(())
 }
 
-/// The first part's dump folders, in output order, for a run continued from `from`: the
-/// checkpoint's own scenario names them and its checkpoint folder (`Checkpoint(dir)`,
-/// `checkpoints` by default), whose run folder holds them all. Empty if that scenario does
-/// not read (it was checked when the run was accepted).
-fn first_part_dirs(from: &crate::world::run_state::ContinuedFrom) -> Vec<PathBuf> {
-    let Ok(saved) = crate::scenario::parse_str("the checkpoint's scenario", &from.scenario) else { return Vec::new() };
-    let checkpoints = saved.outputs.iter().find_map(|o| match o {
-        OutputSpec::Checkpoint { dir, .. } => Some(PathBuf::from(dir)),
-        _ => None,
-    });
-    let depth = checkpoints.unwrap_or_else(|| PathBuf::from("checkpoints")).components().count();
-    let Some(run) = from.file.ancestors().nth(depth + 1) else { return Vec::new() };
-    saved
-        .outputs
-        .iter()
-        .filter_map(|o| match o {
-            OutputSpec::Particles { dir, .. } | OutputSpec::Bonds { dir, .. } => Some(run.join(dir)),
-            _ => None,
-        })
-        .collect()
-}
-
 impl Plugin for DumpPlugin {
     fn run_state(&self, state: &mut RunState) {
         state.part::<Dumps, SavedDumps>("dump.collections", saved_dumps, restore_dumps);
@@ -290,7 +268,7 @@ impl Plugin for DumpPlugin {
         Ok(())
     }
     fn open_outputs(&self, world: &mut World) -> Result<(), String> {
-        let first = world.get_resource::<crate::world::run_state::ContinuedFrom>().map(first_part_dirs).unwrap_or_default();
+        let first = world.get_resource::<crate::world::run_state::ContinuedFrom>().map(|c| c.dumps.clone()).unwrap_or_default();
         let mut dumps = world.resource_mut::<Dumps>();
         // A continued run has the same dumps in the same order (checked when restored).
         for (k, d) in dumps.open.iter_mut().enumerate() {

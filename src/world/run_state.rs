@@ -39,15 +39,12 @@ fn always(_: &World) -> bool {
 #[derive(Resource, Clone, Copy, Debug)]
 pub struct LoadedParticles(pub u32);
 
-/// The checkpoint a continued run was read from: its file (made absolute) and the text of
-/// the scenario that wrote it. Its outputs find the first part's files by them (the dump
-/// frames before the checkpoint, in a run folder of their own).
+/// Where the first part of a continued run wrote its outputs: its outputs find the files
+/// before the checkpoint there (the dump frames, in a run folder of their own).
 #[derive(Resource, Clone, Debug)]
 pub struct ContinuedFrom {
-    /// The checkpoint file.
-    pub file: std::path::PathBuf,
-    /// The scenario that wrote it.
-    pub scenario: String,
+    /// The first part's dump folders, in output order (its `Particles` and `Bonds`).
+    pub dumps: Vec<std::path::PathBuf>,
 }
 
 /// Every piece of run state of a scene, in build order.
