@@ -8,7 +8,6 @@ mod common;
 use common::*;
 use flexdem::world::energy::kinetic_energy;
 use flexdem::sim::ParticleState;
-use glam::DVec3;
 
 const E_STAR_RIGID_WALL: f64 = 1e8 / (1.0 - 0.25 * 0.25); // wall infinitely stiff: E* = E/(1−ν²)
 const L: f64 = 0.5;
@@ -33,41 +32,18 @@ fn total_energy(p: &[ParticleState], e_star_pair: f64) -> f64 {
 
 #[test]
 fn bouncing_spheres_in_a_box_conserve_energy() {
-    // 64 spheres on a 4 × 4 × 4 lattice with pseudo-random velocities up to 2 m/s.
-    let mut state = 99u64;
-    let mut rnd = || {
-        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
-    let mut list = String::new();
-    for k in 0..4 {
-        for j in 0..4 {
-            for i in 0..4 {
-                let x = DVec3::new(0.08 + 0.11 * i as f64, 0.08 + 0.11 * j as f64, 0.08 + 0.11 * k as f64);
-                let v = DVec3::new(rnd(), rnd(), rnd()) * 2.0;
-                list += &format!("(position: ({}, {}, {}), radius: 0.03, velocity: ({}, {}, {})),", x.x, x.y, x.z, v.x, v.y, v.z);
-            }
-        }
-    }
-    let plane = |p: &str, n: &str| format!("(material: \"wall\", shape: Plane(point: {p}, normal: {n})),");
-    let walls = [
-        plane("(0, 0, 0)", "(1, 0, 0)"),
-        plane("(0, 0, 0)", "(0, 1, 0)"),
-        plane("(0, 0, 0)", "(0, 0, 1)"),
-        plane(&format!("({L}, 0, 0)"), "(-1, 0, 0)"),
-        plane(&format!("(0, {L}, 0)"), "(0, -1, 0)"),
-        plane(&format!("(0, 0, {L})"), "(0, 0, -1)"),
-    ]
-    .concat();
-    let mut sim = sim(&format!(
-        "(name: \"box\", solver: (dt: RayleighFraction(0.1), duration: 4.0, gravity: (0, 0, -{G})),
-          materials: [(name: \"m\", density: 2500, youngs_modulus: 1e8, poisson: 0.25),
-                      (name: \"wall\", density: 2500, youngs_modulus: 1e40, poisson: 0.25)],
-          interactions: [(between: (\"m\", \"m\"), friction: 0.0, restitution: 1.0),
-                         (between: (\"m\", \"wall\"), friction: 0.0, restitution: 1.0)],
-          generators: [(material: \"m\", layout: List([{list}]))],
-          walls: [{walls}])"
-    ));
+    // The shipped box (scenarios/verification/elastic_box.ron, the base of its sweep): 64
+    // spheres on a 4 × 4 × 4 lattice with pseudo-random velocities up to 2 m/s, run for
+    // 4 s; its energy is summed here from the particles, not read from the ledger.
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/verification/elastic_box.ron");
+    let mut scene = flexdem::Scene::load_edited(&file, |s| {
+        s.solver.duration = 4.0;
+        s.outputs.clear();
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    scene.out_dir = std::env::temp_dir().join("flexdem-energy-box");
+    let mut sim = flexdem::Simulation::new(&scene).unwrap();
+    assert_eq!(sim.particles().len(), 64);
     let e_star_pair = 1e8 / (2.0 * (1.0 - 0.25 * 0.25));
     let e0 = total_energy(&sim.particles(), e_star_pair);
     println!("E0 = {e0:.6e} J, {} particles", sim.particles().len());
