@@ -313,7 +313,12 @@ fn plots_draw_the_quantities_that_change_and_leave_out_event_times_and_constants
     let mut refused = common::scene(&scene("Plots(dir: \"plots\", series: [\"ball_speed\"])"));
     refused.out_dir = std::env::temp_dir().join("flexdem-diagnostics-plots-refused");
     let error = Simulation::new(&refused).err().expect("refused");
-    assert!(error.contains("Plots: series: \"ball_speed\" is not a column") && error.contains("ball_kinetic_translational_J"), "{error}");
+    println!("{error}");
+    assert!(error.contains("\"ball_speed\" is not a column") && error.contains("ball_kinetic_translational_J"), "{error}");
+    // Located at the listed name (line 5 of the text above, where `"ball_speed"` stands).
+    let line5 = scene("Plots(dir: \"plots\", series: [\"ball_speed\"])").lines().nth(4).unwrap().to_string();
+    let col = line5.find("\"ball_speed\"").unwrap() + 1;
+    assert!(error.contains(&format!(":5:{col}")), "{error}");
     let mut refused = common::scene(&scene("Plots(dir: \"plots\", series: [\"ball_impact_time_s\"])"));
     refused.out_dir = std::env::temp_dir().join("flexdem-diagnostics-plots-refused");
     let error = Simulation::new(&refused).err().expect("refused");

@@ -31,6 +31,7 @@ use crate::output::WriteFailure;
 use crate::plugin::{BuildCtx, Plugin};
 use crate::world::energy::{kinetic_energy, EnergyTerms};
 use crate::world::index::Index;
+use crate::world::locate::{At, Source};
 use std::path::PathBuf;
 use config::{OutputSpec, SeriesSpec};
 use crate::schedule::{DiagnosticsSystems, SamplingOnly};
@@ -362,20 +363,29 @@ pub struct DiagnosticsPlugin {
     span: Option<(String, String)>,
     series: Vec<SeriesSpec>,
     means: Vec<means::MeanSpec>,
-    plots: Option<(PathBuf, Vec<String>)>,
+    plots: Option<PlotsSpec>,
     bonds: bool,
+}
+
+/// The `Plots` output as written, with the scenario text to point at a listed column that
+/// the run turns out not to have (its columns are known only once every plugin is built).
+struct PlotsSpec {
+    dir: PathBuf,
+    series: Vec<String>,
+    output: usize,
+    src: Source,
 }
 
 impl DiagnosticsPlugin {
     /// On when the outputs have a `Csv` (its paths are inside the output folder); `bonds`
     /// adds the bond columns to the global series.
-    pub fn resolve(outputs: &[OutputSpec], bonds: bool) -> Option<Self> {
+    pub fn resolve(outputs: &[OutputSpec], bonds: bool, src: &Source) -> Option<Self> {
         let (file, interval, span, series, means) = outputs.iter().find_map(|o| match o {
             OutputSpec::Csv { file, interval, span, series, means } => Some((file, *interval, span, series, means)),
             _ => None,
         })?;
-        let plots = outputs.iter().find_map(|o| match o {
-            OutputSpec::Plots { dir, series } => Some((PathBuf::from(dir), series.clone())),
+        let plots = outputs.iter().enumerate().find_map(|(output, o)| match o {
+            OutputSpec::Plots { dir, series } => Some(PlotsSpec { dir: PathBuf::from(dir), series: series.clone(), output, src: src.clone() }),
             _ => None,
         });
         Some(DiagnosticsPlugin { file: PathBuf::from(file), interval, span: span.clone(), series: series.clone(), means: means.clone(), plots, bonds })
@@ -422,8 +432,12 @@ impl Plugin for DiagnosticsPlugin {
             placed.push((table.add_columns(columns), count, d));
         }
         let means = means::TimeMeans::new(&self.means, &mut table, self.interval)?;
-        if let Some((dir, listed)) = &self.plots {
-            table.plots = Some(series::Plots::new(ctx.out_dir.join(dir), listed, &table.columns)?);
+        if let Some(p) = &self.plots {
+            let plots = series::Plots::new(ctx.out_dir.join(&p.dir), &p.series, &table.columns).map_err(|(item, why)| {
+                let at = [At::Field("outputs"), At::Item(p.output), At::Field("series"), At::Item(item)];
+                p.src.error_in(&at, why).to_string()
+            })?;
+            table.plots = Some(plots);
         }
         let sources: Vec<usize> = means.sources().collect();
         let count = placed.len();

@@ -92,19 +92,20 @@ pub struct Plots {
 }
 
 impl Plots {
-    /// The folder and the listed column headers, checked against the table's columns.
-    pub fn new(dir: PathBuf, listed: &[String], columns: &[Column]) -> Result<Self, String> {
-        let find = |h: &String| -> Result<usize, String> {
+    /// The folder and the listed column headers, checked against the table's columns. An
+    /// error names the listed item (0-based) it is about.
+    pub fn new(dir: PathBuf, listed: &[String], columns: &[Column]) -> Result<Self, (usize, String)> {
+        let find = |(item, h): (usize, &String)| -> Result<usize, (usize, String)> {
             let k = columns.iter().skip(1).position(|c| c.header() == *h).map(|k| k + 1).ok_or_else(|| {
                 let all: Vec<String> = columns.iter().skip(1).filter(|c| c.is_curve()).map(Column::header).collect();
-                format!("outputs: Plots: series: \"{h}\" is not a column of this run's series; those that can be drawn are: {}", all.join(", "))
+                (item, format!("\"{h}\" is not a column of this run's series; those that can be drawn are: {}", all.join(", ")))
             })?;
             if !columns[k].is_curve() {
-                return Err(format!("outputs: Plots: series: \"{h}\" is an event time or a coordinate: the CSV has it, but as a curve it says nothing"));
+                return Err((item, format!("\"{h}\" is an event time or a coordinate: the CSV has it, but as a curve it says nothing")));
             }
             Ok(k)
         };
-        let mut found: Vec<usize> = listed.iter().map(find).collect::<Result<_, _>>()?;
+        let mut found: Vec<usize> = listed.iter().enumerate().map(find).collect::<Result<_, _>>()?;
         // A column listed twice is drawn once.
         let mut seen = std::collections::HashSet::new();
         found.retain(|k| seen.insert(*k));

@@ -80,7 +80,7 @@ pub fn resolve(s: &Scenario, src: &Source, base: &Path) -> Result<Scene, Scenari
         .flat_map(|b| b.particles.iter().map(move |p| (p.id.0, b.load)))
         .collect();
     let dissipators = DissipatorPlugin::resolve(&s.dissipators, &index, &particles, src)?;
-    let diagnostics = DiagnosticsPlugin::resolve(&s.outputs, bonds.is_some());
+    let diagnostics = DiagnosticsPlugin::resolve(&s.outputs, bonds.is_some(), src);
     let dumps = DumpPlugin::resolve(&s.outputs, s.solver.duration, bonds.is_some(), src)?;
     let ledger = diagnostics.as_ref().is_some_and(|d| d.ledger());
 
