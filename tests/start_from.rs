@@ -277,6 +277,29 @@ fn a_start_keeps_the_shared_brake_rings_and_moving_walls_where_the_checkpoint_le
     }
 }
 
+/// A new rock placed clear of the pusher's place at t = 0 but where the checkpoint had moved
+/// it (0.5 m/s for 0.05 s: from x = 0.079 to 0.104 m) is refused when the scene starts,
+/// naming the wall. Before, the check made while resolving saw the wall at its t = 0 place
+/// and the run started with the rock 14 mm inside the wall.
+#[test]
+fn a_new_particle_inside_a_wall_where_the_checkpoint_had_moved_it_is_refused() {
+    let dir = fresh_dir("start-from-moved-wall");
+    let settle = dir.join("settle.ron");
+    std::fs::write(&settle, ring_and_pusher("settle", 0.05, "outputs: [Checkpoint()],")).unwrap();
+    let (code, stderr) = flexdem(&["run", settle.to_str().unwrap(), "--out", dir.join("settled").to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let text = ring_and_pusher("go_on", 0.05, "start_from: \"settled/checkpoints/step_000005000.checkpoint\",").replace(
+        "    ],\n    walls:",
+        "        (name: \"late\", material: \"rock\", layout: List([(position: (0.11, 0.12, 0.06), radius: 0.02)])),\n    ],\n    walls:",
+    );
+    assert!(text.contains("\"late\""));
+    let mut scene = Scene::from_str("go_on.ron", &text, &dir).unwrap_or_else(|e| panic!("clear of the wall's t = 0 place: {e}"));
+    scene.out_dir = dir.join("go_on");
+    let error = Simulation::new(&scene).err().expect("refused");
+    println!("{error}");
+    assert!(error.contains("overlaps the wall \"pusher\"") && error.contains("by 1.400e-2 m"), "{error}");
+}
+
 /// A ring the checkpoint's scene did not have starts unstressed where its sphere is now:
 /// the cable settled (fell 12 mm) without a ring, and the new scene's ring takes the settled
 /// distance to its anchor as its rest length, not the distance from the generated place.

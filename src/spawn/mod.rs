@@ -12,6 +12,8 @@ use crate::world::components::{AngularVelocity, Mass, MaterialIndex, MomentOfIne
 use crate::plugin::{BuildCtx, Plugin};
 use crate::bond::auto_bond::AutoBond;
 use crate::bond::Bond;
+use crate::wall::{Wall, WallOffset};
+use crate::wall::WallIndex;
 use crate::world::components::ParticleBundle;
 use glam::DVec3;
 use crate::schedule::{DiagnosticsSystems, SpawnSystems};
@@ -108,14 +110,31 @@ pub fn start_overlap(world: &mut World) -> Option<String> {
     let loaded = world.get_resource::<crate::world::run_state::LoadedParticles>()?.0 as usize;
     let present = placed(world);
     let bonds: Vec<(u32, u32)> = world.query::<&Bond>().iter(world).map(|b| (b.i, b.j)).collect();
-    let (pa, pb, depth) = first_overlap(&check, &present, loaded, bonds.into_iter(), 0.0)?;
+    if let Some((pa, pb, depth)) = first_overlap(&check, &present, loaded, bonds.into_iter(), 0.0) {
+        return Some(format!(
+            "start_from: particle {} of this scene at {:?} overlaps particle {} of the loaded state at {:?} by {depth:.3e} m ({:.0} % of the smaller radius): place the new particles where the settled ones leave space",
+            pb.0,
+            pb.1.to_array(),
+            pa.0,
+            pa.1.to_array(),
+            100.0 * depth / pa.2.min(pb.2)
+        ));
+    }
+    // A wall shared with the checkpoint stands where it had moved to, which the check made
+    // while resolving (walls at their t = 0 place) could not know.
+    let mut q = world.query::<(&WallIndex, &Wall, &WallOffset)>();
+    let mut walls: Vec<(u16, Wall, DVec3)> = q.iter(world).filter(|(_, w, _)| w.stands_at(0.0)).map(|(i, w, o)| (i.0, w.clone(), o.0)).collect();
+    walls.sort_by_key(|w| w.0);
+    let shapes: Vec<(&crate::wall::WallShape, DVec3)> = walls.iter().map(|(_, w, o)| (&w.shape, *o)).collect();
+    let spheres: Vec<overlap::Sphere> = present.iter().map(|p| overlap::Sphere { x: p.1, r: p.2, free: p.3 == Motion::Free }).collect();
+    let overlap::Overlap::Wall { p, wall, depth } = overlap::wall_overlap(&spheres, loaded, &shapes, check.tolerance)? else { return None };
+    let (id, x, r) = (present[p].0, present[p].1, present[p].2);
     Some(format!(
-        "start_from: particle {} of this scene at {:?} overlaps particle {} of the loaded state at {:?} by {depth:.3e} m ({:.0} % of the smaller radius): place the new particles where the settled ones leave space",
-        pb.0,
-        pb.1.to_array(),
-        pa.0,
-        pa.1.to_array(),
-        100.0 * depth / pa.2.min(pb.2)
+        "start_from: particle {id} of this scene at {:?} overlaps the wall \"{}\" by {depth:.3e} m ({:.0} % of its radius), the wall standing where the loaded state had moved it ({:.4} m from its place at t = 0): place the new particles clear of it",
+        x.to_array(),
+        walls[wall].1.name,
+        100.0 * depth / r,
+        walls[wall].2
     ))
 }
 
