@@ -152,14 +152,14 @@ pub fn update_bonds(
         .zip(bond.par_chunks(CHUNK))
         .enumerate()
         .map(|(c, ((states, actions), bonds))| {
+            let chunk = BondChunk { states, actions, bonds, particles: ParticleMotion { x, v, w }, types: &types.params, dt };
+            update_chunk(chunk);
             let mut failed = Vec::new();
-            for (q, ((s, a), b)) in states.iter_mut().zip(actions).zip(bonds).enumerate() {
-                let (i, j) = (b.i as usize, b.j as usize);
-                let k = BondKinematics { x_i: x[i].0, x_j: x[j].0, v_i: v[i].0, v_j: v[j].0, w_i: w[i].0, w_j: w[j].0 };
-                update_parallel_bond(&types.params[b.kind as usize], &b.section, &mut s.loads, &k, dt);
-                a.0 = bond_action(&s.loads);
-                if test_strength && fails(&b.strength, &s.loads).is_some() {
-                    failed.push((c * CHUNK + q) as u32);
+            if test_strength {
+                for (q, (s, b)) in states.iter().zip(bonds).enumerate() {
+                    if fails(&b.strength, &s.loads).is_some() {
+                        failed.push((c * CHUNK + q) as u32);
+                    }
                 }
             }
             failed
@@ -167,6 +167,52 @@ pub fn update_bonds(
         .collect();
     if let Some(mut failing) = failing {
         failing.0.extend(chunks.into_iter().flatten());
+    }
+}
+
+/// A chunk of the bond table with what its update reads.
+struct BondChunk<'a> {
+    states: &'a mut [BondState],
+    actions: &'a mut [BondForce],
+    bonds: &'a [Bond],
+    particles: ParticleMotion<'a>,
+    types: &'a [BondParams],
+    dt: f64,
+}
+
+/// The particles' positions, velocities and spins.
+#[derive(Clone, Copy)]
+struct ParticleMotion<'a> {
+    x: &'a [Position],
+    v: &'a [Velocity],
+    w: &'a [AngularVelocity],
+}
+
+/// The motion of a bond's two particles.
+#[inline(always)]
+fn kinematics(c: ParticleMotion, b: &Bond) -> BondKinematics {
+    let (i, j) = (b.i as usize, b.j as usize);
+    BondKinematics { x_i: c.x[i].0, x_j: c.x[j].0, v_i: c.v[i].0, v_j: c.v[j].0, w_i: c.w[i].0, w_j: c.w[j].0 }
+}
+
+/// Updates the chunk's bonds four at a time ([`parallel_bond::update_four`]), the last few
+/// one by one; both give the same bits.
+fn update_chunk(c: BondChunk) {
+    let blocks = c.bonds.len() / 4 * 4;
+    for ((s, a), b) in c.states[..blocks].chunks_exact_mut(4).zip(c.actions[..blocks].chunks_exact_mut(4)).zip(c.bonds[..blocks].chunks_exact(4)) {
+        let mut loads = [s[0].loads, s[1].loads, s[2].loads, s[3].loads];
+        let k = [kinematics(c.particles, &b[0]), kinematics(c.particles, &b[1]), kinematics(c.particles, &b[2]), kinematics(c.particles, &b[3])];
+        let params = [&c.types[b[0].kind as usize], &c.types[b[1].kind as usize], &c.types[b[2].kind as usize], &c.types[b[3].kind as usize]];
+        let sections = [&b[0].section, &b[1].section, &b[2].section, &b[3].section];
+        let acts = parallel_bond::update_four(params, sections, &mut loads, &k, c.dt);
+        for l in 0..4 {
+            s[l].loads = loads[l];
+            a[l].0 = acts[l];
+        }
+    }
+    for ((s, a), b) in c.states[blocks..].iter_mut().zip(&mut c.actions[blocks..]).zip(&c.bonds[blocks..]) {
+        update_parallel_bond(&c.types[b.kind as usize], &b.section, &mut s.loads, &kinematics(c.particles, b), c.dt);
+        a.0 = bond_action(&s.loads);
     }
 }
 
@@ -235,5 +281,45 @@ pub fn break_bonds(
         });
         commands.entity(entity[b]).despawn();
         topology.stale = true;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The chunk update as the step runs it gives each bond's
+    /// one-at-a-time loads bit for bit, the last bonds of a chunk (not a multiple of 4) too.
+    #[test]
+    fn the_chunk_update_is_one_at_a_time_bit_for_bit() {
+        let n = 40;
+        let x: Vec<Position> = (0..n).map(|p| Position(DVec3::new(0.02 * p as f64, 0.001 * (p * p % 7) as f64, 0.0))).collect();
+        let v: Vec<Velocity> = (0..n).map(|p| Velocity(DVec3::new(0.1, -0.3 * p as f64, 0.02 * (p % 3) as f64))).collect();
+        let w: Vec<AngularVelocity> = (0..n).map(|p| AngularVelocity(DVec3::new(1.0 - p as f64, 3.0, 0.5 * p as f64))).collect();
+        let types = [BondParams { s_n: 5e9, s_t: 4e9, sigma_c: f64::INFINITY, tau_c: f64::INFINITY }, BondParams { s_n: 8e10, s_t: 5e10, sigma_c: 1e9, tau_c: 1e9 }];
+        let bonds: Vec<Bond> = (0..n as u32 - 1)
+            .map(|i| {
+                let section = Section::of_radius(0.005 + 0.0001 * i as f64);
+                let kind = (i % 2) as u16;
+                Bond { i, j: i + 1, kind, section, strength: Strength::new(&types[kind as usize], &section), formed_at: 0.0 }
+            })
+            .collect();
+        let mut states = vec![BondState::default(); bonds.len()];
+        let mut actions = vec![BondForce::default(); bonds.len()];
+        let mut reference = states.clone();
+        for _ in 0..3 {
+            let chunk = BondChunk { states: &mut states, actions: &mut actions, bonds: &bonds, particles: ParticleMotion { x: &x, v: &v, w: &w }, types: &types, dt: 1e-6 };
+            update_chunk(chunk);
+            for (s, b) in reference.iter_mut().zip(&bonds) {
+                let k = BondKinematics { x_i: x[b.i as usize].0, x_j: x[b.j as usize].0, v_i: v[b.i as usize].0, v_j: v[b.j as usize].0, w_i: w[b.i as usize].0, w_j: w[b.j as usize].0 };
+                parallel_bond::update_parallel_bond(&types[b.kind as usize], &b.section, &mut s.loads, &k, 1e-6);
+            }
+        }
+        let bits = |l: &BondLoads| (l.f_n.to_bits(), l.f_t.to_array().map(f64::to_bits), l.m_t.to_array().map(f64::to_bits), l.m_n.to_bits(), l.normal.to_array().map(f64::to_bits));
+        for (k, (a, b)) in states.iter().zip(&reference).enumerate() {
+            assert_eq!(bits(&a.loads), bits(&b.loads), "bond {k}");
+            assert_eq!(actions[k].0, bond_action(&b.loads), "bond {k}");
+        }
+        assert!(reference.iter().filter(|s| s.loads.f_n != 0.0 && s.loads.f_t != DVec3::ZERO && s.loads.m_t != DVec3::ZERO).count() > bonds.len() / 2, "loaded");
     }
 }

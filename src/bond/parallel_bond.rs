@@ -9,6 +9,7 @@
 //! 20,000 steps and finds the shear force turned with it to 1e-6). A first-order rotation
 //! would let the stored force grow by θ² per step; the exact Rodrigues form cost 40 % more.
 
+use crate::world::lanes::{Four, Lane, F4, V3};
 use glam::DVec3;
 
 /// Stiffness and strength of a bond type.
@@ -93,51 +94,170 @@ pub struct BondAction {
 /// One incremental update of the stored loads (docs/physics.md §3):
 /// δF_n = −v_n S_n A δt, δF_t = −v_t S_t A δt, δM_n = −ω_n S_t J δt, δM_t = −ω_t S_n I δt,
 /// with the relative velocity taken at the bond centre. [`bond_action`] gives what the
-/// bond then exerts.
+/// bond then exerts. [`update_four`] does four bonds at once, with the same results.
 #[inline]
 pub fn update_parallel_bond(p: &BondParams, s: &Section, loads: &mut BondLoads, k: &BondKinematics, dt: f64) {
-    let d = k.x_j - k.x_i;
-    let length = d.length();
-    let n = d * (1.0 / length);
-    let old = if loads.normal == DVec3::ZERO { n } else { loads.normal };
-
-    // Carry the stored vectors with the bond: rotate them by the small rotation vector
-    // θ = n_old × n + (mean spin about n) Δt, to second order (v + θ×v + ½ θ×(θ×v)).
-    let theta = old.cross(n) + (0.5 * (k.w_i + k.w_j).dot(n) * dt) * n;
-    let carry = |v: DVec3| {
-        let tv = theta.cross(v);
-        let v = v + tv + 0.5 * theta.cross(tv);
-        v - v.dot(n) * n
-    };
-    loads.f_t = carry(loads.f_t);
-    loads.m_t = carry(loads.m_t);
-    loads.normal = n;
-
-    // Relative motion of j with respect to i at the bond centre.
-    let half = 0.5 * length;
-    let v_rel = k.v_j - k.v_i - half * (k.w_j + k.w_i).cross(n);
-    let v_n = v_rel.dot(n);
-    let v_t = v_rel - v_n * n;
-    let w_rel = k.w_j - k.w_i;
-    let w_n = w_rel.dot(n);
-    let w_t = w_rel - w_n * n;
-
-    loads.f_n -= v_n * p.s_n * s.area * dt;
-    loads.f_t -= v_t * p.s_t * s.area * dt;
-    loads.m_n -= w_n * p.s_t * s.j * dt;
-    loads.m_t -= w_t * p.s_n * s.i * dt;
-    loads.half_length = half;
+    let mut l = Stored::<f64>::from(*loads);
+    update(&Springs::of(p, s), &mut l, &Motion::<f64>::from(k), dt);
+    *loads = l.into();
 }
 
 /// Force and torques the stored loads exert.
 #[inline]
 pub fn bond_action(loads: &BondLoads) -> BondAction {
+    let (force_on_j, torque_on_i, torque_on_j) = action(&Stored::<f64>::from(*loads));
+    BondAction { force_on_j: force_on_j.into(), torque_on_i: torque_on_i.into(), torque_on_j: torque_on_j.into() }
+}
+
+/// [`update_parallel_bond`] then [`bond_action`] for four bonds at once (lane `l` is bond
+/// `l`), bit for bit as one at a time: the same operations in the same order on each lane.
+#[inline(always)]
+pub fn update_four(p: [&BondParams; 4], s: [&Section; 4], loads: &mut [BondLoads; 4], k: &[BondKinematics; 4], dt: f64) -> [BondAction; 4] {
+    macro_rules! four {
+        ($l:ident => $e:expr) => {
+            [{ let $l = 0; $e }, { let $l = 1; $e }, { let $l = 2; $e }, { let $l = 3; $e }]
+        };
+    }
+    let springs = Springs {
+        s_n: F4::new(four!(l => p[l].s_n)),
+        s_t: F4::new(four!(l => p[l].s_t)),
+        area: F4::new(four!(l => s[l].area)),
+        i: F4::new(four!(l => s[l].i)),
+        j: F4::new(four!(l => s[l].j)),
+    };
+    let motion = Motion {
+        x_i: V3::gather(four!(l => k[l].x_i)),
+        x_j: V3::gather(four!(l => k[l].x_j)),
+        v_i: V3::gather(four!(l => k[l].v_i)),
+        v_j: V3::gather(four!(l => k[l].v_j)),
+        w_i: V3::gather(four!(l => k[l].w_i)),
+        w_j: V3::gather(four!(l => k[l].w_j)),
+    };
+    let mut stored = Stored {
+        f_n: F4::new(four!(l => loads[l].f_n)),
+        f_t: V3::gather(four!(l => loads[l].f_t)),
+        m_n: F4::new(four!(l => loads[l].m_n)),
+        m_t: V3::gather(four!(l => loads[l].m_t)),
+        normal: V3::gather(four!(l => loads[l].normal)),
+        half_length: F4::new(four!(l => loads[l].half_length)),
+    };
+    update(&springs, &mut stored, &motion, F4::splat(dt));
+    let (force_on_j, torque_on_i, torque_on_j) = action(&stored);
+    let (f_n, f_t, m_n, m_t, normal, half) =
+        (stored.f_n.lanes(), stored.f_t.lanes(), stored.m_n.lanes(), stored.m_t.lanes(), stored.normal.lanes(), stored.half_length.lanes());
+    *loads = four!(l => BondLoads { f_n: f_n[l], f_t: f_t[l], m_n: m_n[l], m_t: m_t[l], normal: normal[l], half_length: half[l] });
+    let (force_on_j, torque_on_i, torque_on_j) = (force_on_j.lanes(), torque_on_i.lanes(), torque_on_j.lanes());
+    four!(l => BondAction { force_on_j: force_on_j[l], torque_on_i: torque_on_i[l], torque_on_j: torque_on_j[l] })
+}
+
+/// The stiffnesses and section of a bond, on lanes.
+struct Springs<T> {
+    s_n: T,
+    s_t: T,
+    area: T,
+    i: T,
+    j: T,
+}
+
+impl Springs<f64> {
+    #[inline(always)]
+    fn of(p: &BondParams, s: &Section) -> Self {
+        Springs { s_n: p.s_n, s_t: p.s_t, area: s.area, i: s.i, j: s.j }
+    }
+}
+
+/// [`BondLoads`] on lanes.
+#[derive(Clone, Copy)]
+struct Stored<T> {
+    f_n: T,
+    f_t: V3<T>,
+    m_n: T,
+    m_t: V3<T>,
+    normal: V3<T>,
+    half_length: T,
+}
+
+impl From<BondLoads> for Stored<f64> {
+    #[inline(always)]
+    fn from(l: BondLoads) -> Self {
+        Stored { f_n: l.f_n, f_t: l.f_t.into(), m_n: l.m_n, m_t: l.m_t.into(), normal: l.normal.into(), half_length: l.half_length }
+    }
+}
+
+impl From<Stored<f64>> for BondLoads {
+    #[inline(always)]
+    fn from(l: Stored<f64>) -> Self {
+        BondLoads { f_n: l.f_n, f_t: l.f_t.into(), m_n: l.m_n, m_t: l.m_t.into(), normal: l.normal.into(), half_length: l.half_length }
+    }
+}
+
+/// [`BondKinematics`] on lanes.
+struct Motion<T> {
+    x_i: V3<T>,
+    x_j: V3<T>,
+    v_i: V3<T>,
+    v_j: V3<T>,
+    w_i: V3<T>,
+    w_j: V3<T>,
+}
+
+impl From<&BondKinematics> for Motion<f64> {
+    #[inline(always)]
+    fn from(k: &BondKinematics) -> Self {
+        Motion { x_i: k.x_i.into(), x_j: k.x_j.into(), v_i: k.v_i.into(), v_j: k.v_j.into(), w_i: k.w_i.into(), w_j: k.w_j.into() }
+    }
+}
+
+/// The update, written once for one bond and for four.
+#[inline(always)]
+fn update<T: Lane>(p: &Springs<T>, loads: &mut Stored<T>, k: &Motion<T>, dt: T) {
+    let d = k.x_j - k.x_i;
+    let length = d.dot(d).sqrt();
+    let n = d.scale(T::splat(1.0) / length);
+    let old = loads.normal.unless_zero(n);
+
+    // Carry the stored vectors with the bond: rotate them by the small rotation vector
+    // θ = n_old × n + (mean spin about n) Δt, to second order (v + θ×v + ½ θ×(θ×v)).
+    let half_of = T::splat(0.5);
+    let theta = old.cross(n) + n.scale(half_of * (k.w_i + k.w_j).dot(n) * dt);
+    loads.f_t = carry(theta, n, loads.f_t);
+    loads.m_t = carry(theta, n, loads.m_t);
+    loads.normal = n;
+
+    // Relative motion of j with respect to i at the bond centre.
+    let half = half_of * length;
+    let v_rel = k.v_j - k.v_i - (k.w_j + k.w_i).cross(n).scale(half);
+    let v_n = v_rel.dot(n);
+    let v_t = v_rel - n.scale(v_n);
+    let w_rel = k.w_j - k.w_i;
+    let w_n = w_rel.dot(n);
+    let w_t = w_rel - n.scale(w_n);
+
+    loads.f_n = loads.f_n - v_n * p.s_n * p.area * dt;
+    loads.f_t = loads.f_t - v_t.scale(p.s_t).scale(p.area).scale(dt);
+    loads.m_n = loads.m_n - w_n * p.s_t * p.j * dt;
+    loads.m_t = loads.m_t - w_t.scale(p.s_n).scale(p.i).scale(dt);
+    loads.half_length = half;
+}
+
+/// `v` turned by the small rotation θ to second order, then made normal to n.
+#[inline(always)]
+fn carry<T: Lane>(theta: V3<T>, n: V3<T>, v: V3<T>) -> V3<T> {
+    let tv = theta.cross(v);
+    let v = v + tv + theta.cross(tv).scale(T::splat(0.5));
+    v - n.scale(v.dot(n))
+}
+
+/// Force on j and torques on i and j from the stored loads, written once for one bond and
+/// for four.
+#[inline(always)]
+fn action<T: Lane>(loads: &Stored<T>) -> (V3<T>, V3<T>, V3<T>) {
     let n = loads.normal;
-    let force_on_j = loads.f_n * n + loads.f_t;
-    let moment_on_j = loads.m_n * n + loads.m_t;
+    let force_on_j = n.scale(loads.f_n) + loads.f_t;
+    let moment_on_j = n.scale(loads.m_n) + loads.m_t;
     // The shear force acts at the bond centre: arms −half n (from j) and +half n (from i).
-    let lever = loads.half_length * n.cross(loads.f_t);
-    BondAction { force_on_j, torque_on_i: -moment_on_j - lever, torque_on_j: moment_on_j - lever }
+    let lever = n.cross(loads.f_t).scale(loads.half_length);
+    (force_on_j, -moment_on_j - lever, moment_on_j - lever)
 }
 
 /// Elastic energy stored in a bond, J: F_n²/(2 S_n A) + |F_t|²/(2 S_t A) + M_n²/(2 S_t J)
@@ -276,6 +396,45 @@ mod tests {
             assert!(loads.f_n.abs() < 1e-6 * f0.f_t.length(), "axis {axis}: rigid rotation made a normal force {}", loads.f_n);
             assert!(loads.m_t.length() < 1e-9 && loads.m_n.abs() < 1e-9);
         }
+    }
+
+    /// Four bonds at once give each bond's one-at-a-time loads and action bit for bit, for
+    /// fresh and loaded bonds, stretched, sheared, bent and spun, over many steps.
+    #[test]
+    fn four_at_a_time_is_one_at_a_time_bit_for_bit() {
+        let params = [P, BondParams { s_n: 5e9, s_t: 4e9, ..P }, P, BondParams { s_n: 1e12, s_t: 3e8, ..P }];
+        let sections = [Section::of_radius(R), Section::of_radius(0.5 * R), Section::of_radius(0.013), Section::of_radius(R)];
+        let mut one = [BondLoads::default(); 4];
+        let mut four = one;
+        let mut seed = 0x9e3779b97f4a7c15u64;
+        let mut noise = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for step in 0..2000 {
+            let mut k = [at_rest(DVec3::ZERO); 4];
+            for (l, k) in k.iter_mut().enumerate() {
+                let mut v = || DVec3::new(noise(), noise(), noise());
+                let x_i = v() * 0.01;
+                *k = BondKinematics { x_i, x_j: x_i + DVec3::new(2.0 * R, 0.0, 0.0) + v() * 1e-3, v_i: v(), v_j: v(), w_i: v() * 10.0, w_j: v() * 10.0 };
+                if step == 0 && l == 2 {
+                    k.x_j = k.x_i + DVec3::new(0.0, -0.02, 0.001);
+                }
+            }
+            let acts = update_four([&params[0], &params[1], &params[2], &params[3]], [&sections[0], &sections[1], &sections[2], &sections[3]], &mut four, &k, DT);
+            for l in 0..4 {
+                update_parallel_bond(&params[l], &sections[l], &mut one[l], &k[l], DT);
+                let a = bond_action(&one[l]);
+                let bits = |v: DVec3| v.to_array().map(f64::to_bits);
+                assert_eq!([bits(a.force_on_j), bits(a.torque_on_i), bits(a.torque_on_j)], [bits(acts[l].force_on_j), bits(acts[l].torque_on_i), bits(acts[l].torque_on_j)], "step {step}, bond {l}");
+                let (p, q) = (one[l], four[l]);
+                assert_eq!([p.f_n, p.m_n, p.half_length].map(f64::to_bits), [q.f_n, q.m_n, q.half_length].map(f64::to_bits), "step {step}, bond {l}");
+                assert_eq!([bits(p.f_t), bits(p.m_t), bits(p.normal)], [bits(q.f_t), bits(q.m_t), bits(q.normal)], "step {step}, bond {l}");
+            }
+        }
+        assert!(one.iter().all(|l| l.f_n != 0.0 && l.f_t != DVec3::ZERO && l.m_t != DVec3::ZERO), "loaded: {one:?}");
     }
 
     #[test]

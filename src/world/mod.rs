@@ -10,6 +10,7 @@ pub mod error;
 pub mod frames;
 pub mod index;
 pub mod kicks;
+pub mod lanes;
 pub mod locate;
 pub mod series;
 pub mod material;
