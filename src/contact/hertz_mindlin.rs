@@ -120,7 +120,7 @@ impl ContactLaw {
 /// capped at μ_s F_n (which F_n: `law.friction_limit`); while sliding δ_t is reset as
 /// `law.sliding_spring` says.
 /// `shear` is first rotated into the current tangent plane (magnitude kept).
-#[inline]
+#[inline(always)]
 pub fn hertz_mindlin(
     c: &PairCoefficients,
     p: &ContactPoint,

@@ -101,7 +101,7 @@ pub struct PairBody {
 /// The contact point of two touching spheres `dist` apart, seen from i, and the lever arms
 /// R − δ/2 of i and j. Its dashpots see `v_rel`, or with `kicks` (rows i, j) the velocity
 /// predicted at the step's end.
-#[inline]
+#[inline(always)]
 pub fn pair_point(i: &PairBody, j: &PairBody, dist: f64, kicks: Option<(&HalfKicks, usize, usize)>) -> (ContactPoint, f64, f64) {
     let n = (j.x - i.x) / dist;
     let delta_n = i.r + j.r - dist;
