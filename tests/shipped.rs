@@ -54,3 +54,21 @@ fn every_shipped_sweep_resolves() {
         flexdem::sweep::Sweep::load(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
     }
 }
+
+#[path = "common/xiao2019_quick.rs"]
+mod xiao2019_quick;
+
+/// The shipped quick variants are the full study scenes with the quick source: they follow
+/// every change of the full scenes' geometry and materials. `FLEXDEM_BLESS=1` rewrites them.
+#[test]
+fn the_quick_study_variants_are_the_full_scenes_with_the_quick_source() {
+    for file in ["xiao2019_rigid.ron", "xiao2019_flexible.ron"] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(xiao2019_quick::quick_file(file));
+        let made = xiao2019_quick::quick_text(file);
+        if std::env::var("FLEXDEM_BLESS").is_ok() {
+            std::fs::write(&path, &made).unwrap();
+        }
+        let shipped = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(shipped == made, "{} is not {file} with the quick source: run FLEXDEM_BLESS=1 cargo test --release --test shipped", path.display());
+    }
+}
