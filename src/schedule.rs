@@ -10,7 +10,7 @@
 //! 4. [`Stage::Contact`]: Hertz-Mindlin particle–particle, then particle–wall, then
 //!    rolling friction; forces and torques are summed per particle in a fixed order.
 //! 5. [`Stage::Bond`]: every parallel bond updates its stored force and moments, what it
-//!    exerts, and whether its stresses reach its strength (one pass over the bonds).
+//!    exerts, and whether its stresses reach its strength (one parallel pass over the bonds).
 //! 6. [`Stage::Breakage`]: the bonds that failed are removed and logged (runs only then).
 //! 7. [`Stage::PostForce`]: the surviving bonds' forces are added to their particles, then
 //!    constant loads and global damping (and, later, dissipators).

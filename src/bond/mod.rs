@@ -4,7 +4,8 @@
 //! Bonds are entities ([`Bond`], [`BondState`], [`BondForce`]) in one table, so the hot loop
 //! reads them as dense slices. Each step: the Bond stage updates every bond's stored loads
 //! from the particles' motion, writes what the bond exerts and, when breakage is on, tests
-//! its strength (one pass while the loads are at hand; [`FailingBonds`] carries the result);
+//! its strength (in the same parallel task, right after its chunk's update while the loads
+//! are in cache; [`FailingBonds`] carries the result);
 //! the Breakage stage removes the bonds that failed (and logs them); the PostForce stage
 //! adds the surviving bonds' forces to their particles, each particle summing its bonds in
 //! a fixed order. Hertz-Mindlin keeps acting where bonded spheres overlap.
@@ -132,7 +133,8 @@ type BondKinematicsQuery<'w, 's> =
     Query<'w, 's, (&'static Position, &'static Velocity, &'static AngularVelocity), With<Particle>>;
 
 /// Updates every bond's stored loads and this step's action; with breakage on, also
-/// lists the bonds that now fail (in the same pass, while the loads are at hand).
+/// lists the bonds that now fail (each chunk right after its update, while its loads are in
+/// cache: the four-lane update leaves no room for the branchy test inside its loop).
 pub fn update_bonds(
     types: Res<BondTypes>,
     solver: Res<StepParams>,

@@ -9,7 +9,7 @@
 //! 20,000 steps and finds the shear force turned with it to 1e-6). A first-order rotation
 //! would let the stored force grow by θ² per step; the exact Rodrigues form cost 40 % more.
 
-use crate::world::lanes::{Four, Lane, F4, V3};
+use crate::world::lanes::{Lane, F4, V3};
 use glam::DVec3;
 
 /// Stiffness and strength of a bond type.

@@ -34,16 +34,8 @@ impl Lane for f64 {
     }
 }
 
-/// Four lanes that can be filled from and read into an array.
-pub trait Four: Lane {
-    /// Lane l holds `a[l]`.
-    fn new(a: [f64; 4]) -> Self;
-    /// The four lanes.
-    fn lanes(self) -> [f64; 4];
-}
-
-/// Four f64 lanes: on x86-64 two SSE2 registers (every x86-64 has them; in a function
-/// compiled for AVX they are VEX-encoded), elsewhere a plain array.
+/// Four f64 lanes: on x86-64 two SSE2 registers (every x86-64 has them), elsewhere a plain
+/// array.
 #[derive(Clone, Copy, Debug)]
 pub struct F4(Repr);
 
@@ -67,9 +59,10 @@ mod repr {
     }
 }
 
-impl Four for F4 {
+impl F4 {
+    /// Lane l holds `a[l]`.
     #[inline(always)]
-    fn new(a: [f64; 4]) -> Self {
+    pub fn new(a: [f64; 4]) -> Self {
         #[cfg(target_arch = "x86_64")]
         {
             // SAFETY: SSE2 (see `repr`).
@@ -80,8 +73,9 @@ impl Four for F4 {
             F4(a)
         }
     }
+    /// The four lanes.
     #[inline(always)]
-    fn lanes(self) -> [f64; 4] {
+    pub fn lanes(self) -> [f64; 4] {
         #[cfg(target_arch = "x86_64")]
         {
             let ([a, b], [c, d]) = (repr::low_high(self.0[0]), repr::low_high(self.0[1]));
@@ -265,11 +259,11 @@ impl From<V3<f64>> for glam::DVec3 {
     }
 }
 
-impl<T: Four> V3<T> {
+impl V3<F4> {
     /// Four vectors, one per lane.
     #[inline(always)]
     pub fn gather(v: [glam::DVec3; 4]) -> Self {
-        V3 { x: T::new([v[0].x, v[1].x, v[2].x, v[3].x]), y: T::new([v[0].y, v[1].y, v[2].y, v[3].y]), z: T::new([v[0].z, v[1].z, v[2].z, v[3].z]) }
+        V3 { x: F4::new([v[0].x, v[1].x, v[2].x, v[3].x]), y: F4::new([v[0].y, v[1].y, v[2].y, v[3].y]), z: F4::new([v[0].z, v[1].z, v[2].z, v[3].z]) }
     }
     /// The vector of lane `l`.
     #[inline(always)]
